@@ -5,8 +5,8 @@ mean over seeds and a confidence band. Pure functions of the stored cases (core.
 
 Grid: rows m follow τ1 (collection delay), columns n τ2 (execution delay), as in the paper's eq. (20)
 (errata). D = R − W_ref; the effective region is D < 0 (the control beats the reference). Between grid
-points D is taken bilinear: the boundary is its zero contour (marching squares; a saddle cell is split by
-its centre value), the area is the measure of D < 0 (each cell sampled at 32 × 32 points), and a
+points D is taken bilinear: the boundary is its zero contour (contourpy, straight within a cell; a saddle
+cell is split by its centre value), the area is the measure of D < 0 (each cell sampled at 32 × 32 points), and a
 permissible delay is where D first reaches zero along a grid line starting from zero delay (linear
 between grid points; the largest delay of the grid when D stays negative, flagged as "at least").
 """
@@ -16,6 +16,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import contourpy
 import numpy as np
 from scipy import stats
 
@@ -35,7 +36,7 @@ class DelayMap:
     """One strategy at one speed: R (m, n) mean W over seeds and its confidence half width (m, n),
     the reference's mean W_ref and half width, the grids tau1 (m,), tau2 (n,) [s], the number of
     seeds, boundary segments (k, 4) [τ1a, τ2a, τ1b, τ2b] [s] of the mean and of the band's two edges,
-    the effective area [s²] (of the mean, and of the band's edges: lower, upper), permissible delays
+    the same boundary of the mean as polylines (each (k, 2) [τ1, τ2] [s]), the effective area [s²] (of the mean, and of the band's edges: lower, upper), permissible delays
     [s] {"tau1_at_tau2=X": (value, at_least)}, and improvements {(τ1, τ2): fraction}."""
 
     strategy: str
@@ -50,6 +51,7 @@ class DelayMap:
     failed: int
     boundary: np.ndarray
     band: tuple
+    boundary_lines: tuple
     area: float
     area_band: tuple
     permissible: dict
@@ -112,6 +114,7 @@ def _one_map(strategy, speed, tau1, tau2, cube, ref, failed) -> DelayMap:
             improvement[(t1, t2)] = float((w_ref - R[i[0], j[0]]) / w_ref)
     return DelayMap(strategy, speed, tau1, tau2, R, hw, w_ref, w_hw, cube.shape[0], failed,
                     zero_contour(tau1, tau2, D), tuple(zero_contour(tau1, tau2, e) for e in edges),
+                    tuple(zero_contour_lines(tau1, tau2, D)),
                     effective_area(tau1, tau2, D), tuple(effective_area(tau1, tau2, e) for e in edges),
                     permissible, improvement)
 
@@ -139,36 +142,22 @@ def first_zero(grid: np.ndarray, d: np.ndarray) -> tuple[float, bool]:
     return float(grid[-1]), True
 
 
+def zero_contour_lines(x: np.ndarray, y: np.ndarray, f: np.ndarray) -> list[np.ndarray]:
+    """The zero contour of the bilinear interpolant of f (len(x), len(y)) as polylines, each (k, 2)
+    [x, y] (a closed one repeats its first point at its end): contourpy's serial algorithm, straight
+    within a cell; a cell whose corners alternate in sign is split by its centre value (the mean of its
+    corners); a cell with a NaN corner has no contour."""
+    if x.size < 2 or y.size < 2:
+        return []
+    generator = contourpy.contour_generator(x, y, np.ma.masked_invalid(np.asarray(f, dtype=float).T),
+                                            name="serial", corner_mask=False, line_type=contourpy.LineType.Separate)
+    return [np.asarray(line, dtype=float) for line in generator.lines(0.0) if len(line) >= 2]
+
+
 def zero_contour(x: np.ndarray, y: np.ndarray, f: np.ndarray) -> np.ndarray:
-    """Segments (k, 4) [xa, ya, xb, yb] of the zero contour of the bilinear interpolant of f (len(x),
-    len(y)) by marching squares; a cell whose corners alternate in sign is split by its centre value."""
-    segments = []
-    for i in range(x.size - 1):
-        for j in range(y.size - 1):
-            c = (f[i, j], f[i + 1, j], f[i + 1, j + 1], f[i, j + 1])  # corners counter-clockwise
-            if any(math.isnan(v) for v in c):
-                continue
-            p = ((x[i], y[j]), (x[i + 1], y[j]), (x[i + 1], y[j + 1]), (x[i], y[j + 1]))
-            crossings = []
-            for k in range(4):
-                a, b = c[k], c[(k + 1) % 4]
-                if (a < 0.0) != (b < 0.0):
-                    w = a / (a - b)
-                    crossings.append((p[k][0] + w * (p[(k + 1) % 4][0] - p[k][0]),
-                                      p[k][1] + w * (p[(k + 1) % 4][1] - p[k][1]), k))
-            if len(crossings) == 2:
-                segments.append((*crossings[0][:2], *crossings[1][:2]))
-            elif len(crossings) == 4:
-                centre = sum(c) / 4.0
-                # pair the crossings so that the centre's side stays connected
-                first_negative = c[0] < 0.0
-                if (centre < 0.0) == first_negative:
-                    pairs = ((0, 1), (2, 3))
-                else:
-                    pairs = ((3, 0), (1, 2))
-                for a, b in pairs:
-                    segments.append((*crossings[a][:2], *crossings[b][:2]))
-    return np.array(segments, dtype=float).reshape(-1, 4)
+    """The zero contour (``zero_contour_lines``) as segments (k, 4) [xa, ya, xb, yb]."""
+    segments = [np.hstack((line[:-1], line[1:])) for line in zero_contour_lines(x, y, f)]
+    return np.vstack(segments) if segments else np.zeros((0, 4))
 
 
 def effective_area(x: np.ndarray, y: np.ndarray, f: np.ndarray, samples: int = 32) -> float:

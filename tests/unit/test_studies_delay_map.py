@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from core.control import STRATEGIES
-from core.studies.delay_map import delay_maps, effective_area, first_zero, zero_contour
+from core.studies.delay_map import delay_maps, effective_area, first_zero, zero_contour, zero_contour_lines
 from core.studies.sweep import StoredStudy
 
 T = np.linspace(0.0, 0.2, 21)  # 0–200 ms in 10 ms
@@ -23,6 +23,41 @@ def test_the_zero_contour_of_a_linear_field_lies_on_its_line():
     for xa, ya, xb, yb in segments:
         assert xa + 2 * ya == pytest.approx(0.2, abs=1e-12)
         assert xb + 2 * yb == pytest.approx(0.2, abs=1e-12)
+
+
+def test_the_zero_contour_of_a_cone_is_one_closed_line_on_its_circle():
+    # D = |τ − (0.1, 0.1)| − 0.05 s: the circle of radius 50 ms about the grid's centre. The bilinear
+    # interpolant of the cone departs from it by at most about h² / (8 r) = (10 ms)² / 400 ms = 0.25 ms
+    # between grid points, so every contour point lies within 0.5 ms of the circle; the region D < 0 is
+    # its disc, π r² = 7.854e-3 s², to the same order (a 1 % band: 2 π r · 0.25 ms / π r² = 1 %).
+    D = np.hypot(T[:, None] - 0.1, T[None, :] - 0.1) - 0.05
+    (line,) = zero_contour_lines(T, T, D)
+    assert np.allclose(line[0], line[-1])  # closed
+    assert np.abs(np.hypot(line[:, 0] - 0.1, line[:, 1] - 0.1) - 0.05).max() < 5e-4
+    assert len(line) > 20
+    assert effective_area(T, T, D) == pytest.approx(np.pi * 0.05 ** 2, rel=0.01)
+    # the segments are the polyline's consecutive pairs
+    assert zero_contour(T, T, D).shape == (len(line) - 1, 4)
+
+
+def test_a_saddle_cell_keeps_the_centres_side_connected():
+    # corners +1 at (0, 0), (1, 1), −1 at (1, 0), (0, 1), plus c: the centre value is c, so for c > 0 the
+    # positive corners connect through the centre and the two lines cut off the negative corners
+    x = np.array([0.0, 1.0])
+    for c in (0.2, -0.2):
+        lines = zero_contour_lines(x, x, np.array([[1.0, -1.0], [-1.0, 1.0]]) + c)
+        assert len(lines) == 2
+        corners = {(1, 0), (0, 1)} if c > 0 else {(0, 0), (1, 1)}
+        cut = {min(corners, key=lambda k: np.hypot(*(line.mean(axis=0) - k))) for line in lines}
+        assert cut == corners
+
+
+def test_a_grid_without_a_sign_change_or_with_nan_cells_has_no_contour_there():
+    assert zero_contour_lines(T, T, np.ones((21, 21))) == []
+    f = T[:, None] + 2 * T[None, :] - 0.2
+    f[:, :] = np.where(T[None, :] > 0.05, np.nan, f)  # only τ2 ≤ 50 ms known
+    for line in zero_contour_lines(T, T, f):
+        assert line[:, 1].max() <= 0.05 + 1e-12
 
 
 def test_the_effective_area_of_a_linear_field_is_its_triangle():
