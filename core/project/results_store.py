@@ -67,7 +67,8 @@ class StudyCases:
     """The stored cases of one study, in the order they were appended.
 
     keys, status: one entry per case; values[name]: shape (n,) or (n, width)
-    float64, in units[name].
+    float64, in units[name]; cases_total: how many cases the study has in all
+    (None for a study stored without its plan).
     """
 
     study: str
@@ -76,6 +77,7 @@ class StudyCases:
     status: tuple[str, ...]
     values: dict[str, np.ndarray]
     units: dict[str, str]
+    cases_total: int | None = None
 
 
 def content_key(data: Any) -> str:
@@ -115,7 +117,8 @@ def read_study(path: str | os.PathLike, study: str) -> StudyCases:
             keys=tuple(_text(k) for k in group["key"][:n]),
             status=tuple(_text(s) for s in group["status"][:n]),
             values={c.name: np.array(group[c.name][:n], dtype=np.float64) for c in columns},
-            units={c.name: c.unit for c in columns})
+            units={c.name: c.unit for c in columns},
+            cases_total=int(group.attrs["cases_total"]) if "cases_total" in group.attrs else None)
 
 
 def stored_keys(path: str | os.PathLike, study: str) -> frozenset[str]:
@@ -132,14 +135,21 @@ class ResultsWriter:
     Opening creates the study (an atomic rewrite of the file, like a save) unless
     it is stored already with the same definition and columns. The file must be
     of the current schema (save an older project with this version first).
+
+    ``planned``: the keys of every case the study needs. A new study stores their
+    number (``cases_total``) and a digest of them; a stored study with a digest is
+    resumed only with the same planned keys, so that a study begun on other inputs
+    (another vehicle, damper, inverse model or engine version: the keys hash them)
+    never mixes its stored cases with new ones.
     """
 
     def __init__(self, path: str | os.PathLike, study: str, definition: str | Mapping,
-                 columns: Sequence[Column]):
+                 columns: Sequence[Column], planned: Sequence[str] | None = None):
         self.path = Path(path)
         self.study = study
         self.definition = definition if isinstance(definition, str) else json.dumps(definition, sort_keys=True)
         self.columns = tuple(columns)
+        self.planned = None if planned is None else (len(planned), _digest_of_keys(planned))
         if not _NAME.fullmatch(study):
             raise InputError(f"study key {study!r}: letters, digits, '_', '.' or '-' (starting with a letter "
                              f"or digit), at most 64")
@@ -212,6 +222,11 @@ class ResultsWriter:
             raise InputError(f"{self.path}: study {self.study} is stored with another definition")
         if _columns(group) != self.columns:
             raise InputError(f"{self.path}: study {self.study} is stored with other columns")
+        if self.planned is not None and "cases_digest" in group.attrs \
+                and _text(group.attrs["cases_digest"]) != self.planned[1]:
+            raise InputError(f"{self.path}: study {self.study} was started on other inputs (the project's "
+                             f"vehicle, track, damper or inverse model, or the engine's version, changed since): "
+                             f"its stored cases would mix with new ones; run it under a new name")
 
     def _copy_with_new_study(self, target: h5py.File) -> None:
         with open_readonly(self.path) as source:
@@ -221,6 +236,9 @@ class ResultsWriter:
         group.attrs["definition"] = self.definition
         group.attrs["columns"] = [c.name for c in self.columns]
         group.attrs["created"] = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
+        if self.planned is not None:
+            group.attrs["cases_total"] = self.planned[0]
+            group.attrs["cases_digest"] = self.planned[1]
         _growing(group, "key", (), f"S{KEY_LENGTH}")
         _growing(group, "status", (), f"S{STATUS_LENGTH}")
         for column in self.columns:
@@ -242,6 +260,11 @@ class ResultsWriter:
     def _copy_as_is(self, target: h5py.File) -> None:
         with open_readonly(self.path) as source:
             copy_content(source, target)
+
+
+def _digest_of_keys(keys: Sequence[str]) -> str:
+    """A SHA-256 (hex) of a set of case keys, whatever their order."""
+    return hashlib.sha256("\n".join(sorted(set(keys))).encode("ascii")).hexdigest()
 
 
 def _growing(group: h5py.Group, name: str, row: tuple[int, ...], dtype) -> h5py.Dataset:

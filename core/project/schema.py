@@ -25,7 +25,8 @@ dimensionless number; core.project.units has the conventions).
 The results area (core.project.results_store) holds one group per study::
 
     /results/<study key>  attrs: kind="study", definition (the study's JSON), columns (their
-                          names in order), created
+                          names in order), created, cases_total (how many cases the study has),
+                          cases_digest (a hash of their keys; absent in studies stored before)
         key      (n,)  ASCII, the case key: a hash of everything that makes the case's result
         status   (n,)  ASCII, "ok" or why the case failed
         <column> (n,) or (n, width) float64, attribute unit: the case's values

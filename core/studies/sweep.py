@@ -315,7 +315,7 @@ def run_study(study: Study, project_path, vehicle, *, damper=None, trained_inver
     from core.studies.batch import default_workers
 
     cases = case_inputs(study, vehicle, damper, trained_inverse)
-    writer = ResultsWriter(project_path, study.name, study.definition(), COLUMNS)
+    writer = ResultsWriter(project_path, study.name, study.definition(), COLUMNS, planned=[c.key for c in cases])
     pending = [c for c in cases if c.key not in writer.keys]
     skipped = len(cases) - len(pending)
     start = time.perf_counter()
@@ -421,16 +421,17 @@ def _drain(cases, submit, first_done, window, finished, cancel) -> bool:
 
 @dataclass(frozen=True, eq=False)
 class StoredStudy:
-    """A study's stored cases with their axis values: the definition (dict), per case its key, status,
-    values of COLUMNS and the reference's key."""
+    """A study's stored cases with their axis values: the definition (dict), per case its key, status and
+    values of COLUMNS; how many cases it has in all (None: stored before studies kept their plan)."""
 
     definition: dict
     keys: tuple[str, ...]
     status: tuple[str, ...]
     values: dict
+    cases_total: int | None = None
 
 
 def load_study(project_path, name: str) -> StoredStudy:
     """The stored cases of study ``name`` in the project file."""
     stored = read_study(project_path, name)
-    return StoredStudy(json.loads(stored.definition), stored.keys, stored.status, stored.values)
+    return StoredStudy(json.loads(stored.definition), stored.keys, stored.status, stored.values, stored.cases_total)

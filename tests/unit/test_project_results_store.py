@@ -217,3 +217,23 @@ def test_a_file_left_flagged_by_a_killed_writer_still_opens_and_takes_appends(tm
     assert _assert_cases_are_whole(read_study(path, "sweep")) == [0, 1]
     with h5py.File(path, "r") as f:                           # and the flag is gone
         assert f["results/sweep/key"].shape == (2,)
+
+
+def test_a_planned_study_keeps_its_total_and_refuses_other_inputs(tmp_path):
+    # a study written with its plan knows how many cases it has; reopening it with the same keys (in any
+    # order) resumes, with other keys (another vehicle: every key changes) is refused before any write
+    path = _project(tmp_path)
+    planned = [_case(i)[0] for i in range(4)]
+    writer = ResultsWriter(path, "sweep", DEFINITION, COLUMNS, planned=planned)
+    writer.append(*[_case(0)[0], "ok", _case(0)[1]])
+    assert read_study(path, "sweep").cases_total == 4
+    assert ResultsWriter(path, "sweep", DEFINITION, COLUMNS, planned=planned[::-1]).keys == {planned[0]}
+    other = [content_key({"case": i, "vehicle": "another"}) for i in range(4)]
+    before = path.read_bytes()
+    with pytest.raises(InputError, match="started on other inputs"):
+        ResultsWriter(path, "sweep", DEFINITION, COLUMNS, planned=other)
+    assert path.read_bytes() == before
+    # a study stored without a plan has no total and resumes unchecked
+    ResultsWriter(path, "old", DEFINITION, COLUMNS)
+    assert read_study(path, "old").cases_total is None
+    assert ResultsWriter(path, "old", DEFINITION, COLUMNS, planned=other).keys == frozenset()
