@@ -1,24 +1,32 @@
-"""``semirail study``: sweeps of controlled runs, stored case by case in the project, resumable.
+"""``semirail study``: sweeps of controlled runs, stored case by case in an HDF5 file, resumable.
 
-    semirail study delay-map --project P.h5 --name NAME [--speeds 250,300,350] [--strategies sh,sh-add]
-                   [--tau1 0:200:10] [--tau2 0:200:10] [--seeds 1] [common options]
-    semirail study speed-sweep --project P.h5 --name NAME [--speeds 200:450:25]
-                   [--strategies passive,passive-low,passive-high,sh,add,sh-add] [--seeds 1] [common options]
-    semirail study seeds --project P.h5 --name NAME --seeds 1:10 [--speed 300] [--strategy sh-add] [common options]
-    semirail study sweep --project P.h5 --name NAME --param control.c_max=2e4:1e5:2e4
-                   [--param2 PATH=VALUES] [--speed 300] [--strategy sh-add] [--seeds 1] [common options]
-    semirail study show --project P.h5 --name NAME
-    semirail study report --project P.h5 --name NAME --out REPORT.pdf
+    semirail study delay-map [--project P.h5] [--speeds 250,300,350] [--strategies sh,sh-add]
+                   [--tau1 0:200:10] [--tau2 0:200:10] [--seeds N|LIST] [common options] --out STUDY.h5
+    semirail study speed-sweep [--speeds 200:450:25]
+                   [--strategies passive,passive-low,passive-high,sh,add,sh-add] [--seeds N|LIST] … --out STUDY.h5
+    semirail study seeds --seeds N|LIST [--speed 300] [--strategy sh-add] [common options] --out STUDY.h5
+    semirail study sweep --param control.c_max=2e4:1e5:2e4 [--param2 PATH=VALUES] [--speed 300]
+                   [--strategy sh-add] [--seeds N|LIST] [common options] --out STUDY.h5
+    semirail study summary STUDY.h5                 (also: study show)
+    semirail study export STUDY.h5 --csv DIR
+    semirail study report STUDY.h5 --out REPORT.pdf
     common options: [--duration 20] [--settling 2] [--rails rigid|flexible] [--damper mr|ideal]
-                    [--reference passive|passive-low|passive-high] [--workers N] [--scheduler ADDRESS|local]
+                    [--reference passive|passive-low|passive-high] [--workers N] [--processes]
+                    [--scheduler ADDRESS|local] [--resume] [--name NAME]
 
-Speeds in km/h, delays in ms, lists as "a,b,c" or "start:stop:step" (stop included). Every finished
-case is appended to the project's results area at once, so an interrupted study (Ctrl+C, a crash)
-resumes where it stopped when the same command is given again: cases already stored are skipped.
-A progress bar with cases done, failed and the ETA goes to stderr; the summary JSON to stdout.
-``show`` prints a delay map's derived results per strategy and speed: the reference W, the
-permissible delays, the effective area and the improvements at the paper's points. ``report`` writes
-the study page's report PDF without a display (definition, summary table, maps, surfaces, Fig. 19).
+Where a study is stored. ``--out STUDY.h5`` writes a study file: a project file holding the inputs
+(vehicle, track, damper, inverse model: those of ``--project``, or a new project's defaults) and the
+study's cases. The file must not exist yet, unless ``--resume`` is given: then the study it holds
+continues on the file's own inputs, and only the missing cases run. Instead of ``--out``,
+``--project P.h5 --name NAME`` appends the study to that project's results area; given again, the
+same command resumes it. Either way every finished case is on disk at once, so an interrupted study
+(Ctrl+C, a crash, kill -9) loses at most the cases in flight. ``summary``, ``export`` and ``report``
+read a study file (or ``--project P.h5 --name NAME``); ``--name`` picks one of several studies.
+
+Speeds in km/h, delays in ms, lists as "a,b,c" or "start:stop:step" (stop included). ``--seeds N``
+(a single whole number) runs N irregularity seeds from the project's seed on; a list names them
+("3,4,9", "1:10": the stop included, step 1). A progress bar with cases done, failed and the ETA goes
+to stderr; the JSON to stdout.
 """
 
 from __future__ import annotations
@@ -29,7 +37,7 @@ from pathlib import Path
 
 import numpy as np
 
-from app.commands._common import CliError, existing_file, print_json
+from app.commands._common import CliError, existing_file, output_file, print_json
 from core.control import REALISATIONS, REFERENCES, STRATEGIES, ControlSettings
 from core.errors import InputError
 from core.project import load_project
@@ -53,7 +61,7 @@ def register(subparsers) -> None:
     p.add_argument("--strategies", default="sh,sh-add", metavar="LIST", help="strategies (default sh,sh-add)")
     p.add_argument("--tau1", default="0:200:10", metavar="MS_LIST", help="collection delays [ms] (default 0:200:10)")
     p.add_argument("--tau2", default="0:200:10", metavar="MS_LIST", help="execution delays [ms] (default 0:200:10)")
-    p.add_argument("--seeds", default="1", metavar="LIST", help="irregularity seeds (default 1)")
+    _seeds_option(p)
     p.set_defaults(func=run_delay_map)
 
     p = sub.add_parser("speed-sweep", help="W against speed for several strategies (Fig. 19)")
@@ -61,13 +69,13 @@ def register(subparsers) -> None:
     p.add_argument("--speeds", default="200:450:25", metavar="KMH_LIST", help="speeds [km/h] (default 200:450:25)")
     p.add_argument("--strategies", default="passive,passive-low,passive-high,sh,add,sh-add", metavar="LIST",
                    help="strategies (default: all but ground-hook)")
-    p.add_argument("--seeds", default="1", metavar="LIST", help="irregularity seeds (default 1)")
+    _seeds_option(p)
     p.set_defaults(func=run_speed_sweep)
 
     p = sub.add_parser("seeds", help="one case on several irregularity seeds")
     _common(p)
     _one_case_options(p)
-    p.add_argument("--seeds", required=True, metavar="LIST", help="irregularity seeds, e.g. 1:10")
+    _seeds_option(p, required=True)
     p.set_defaults(func=run_seeds)
 
     p = sub.add_parser("sweep", help="one or two numeric parameters of the controller, run or vehicle")
@@ -76,33 +84,42 @@ def register(subparsers) -> None:
     p.add_argument("--param", required=True, metavar="PATH=VALUES",
                    help="e.g. control.c_max=2e4:1e5:2e4 or vehicle.lateral_damper_1.device.c_low=1e4,2e4 (SI)")
     p.add_argument("--param2", metavar="PATH=VALUES", help="a second parameter (a two-parameter sweep)")
-    p.add_argument("--seeds", default="1", metavar="LIST", help="irregularity seeds (default 1)")
+    _seeds_option(p)
     p.set_defaults(func=run_parameter_sweep)
 
-    p = sub.add_parser("report", help="a stored study's report: one PDF with its definition, summary and views")
-    p.add_argument("--project", required=True, metavar="P.h5", help="the project file holding the study")
-    p.add_argument("--name", required=True, help="the study's name")
-    p.add_argument("--out", required=True, metavar="REPORT.pdf", help="the PDF to write")
-    p.set_defaults(func=run_report)
-
-    p = sub.add_parser("show", help="a stored delay map's derived results (JSON): per strategy and speed R, the "
-                                    "boundary, the effective area, the permissible delays, the improvements")
-    p.add_argument("--project", required=True, metavar="P.h5", help="the project file holding the study")
-    p.add_argument("--name", required=True, help="the study's name")
-    p.set_defaults(func=run_show)
+    p = sub.add_parser("summary", aliases=["show"],
+                       help="a stored study's results (JSON): cases done; per strategy and speed of a delay map R, "
+                            "the boundary, the effective area, the permissible delays, the improvements")
+    _stored_study_options(p)
+    p.set_defaults(func=run_summary)
 
     p = sub.add_parser("export", help="a stored delay map's matrices and boundary curves as CSV files")
-    p.add_argument("--project", required=True, metavar="P.h5", help="the project file holding the study")
-    p.add_argument("--name", required=True, help="the study's name")
+    _stored_study_options(p)
     p.add_argument("--csv", required=True, metavar="DIR", help="folder for the CSV files (made if missing; its "
                                                                "parent must exist)")
     p.set_defaults(func=run_export)
 
+    p = sub.add_parser("report", help="a stored study's report: one PDF with its definition, summary and views")
+    _stored_study_options(p)
+    p.add_argument("--out", required=True, metavar="REPORT.pdf", help="the PDF to write")
+    p.set_defaults(func=run_report)
+
+
+def _stored_study_options(p) -> None:
+    p.add_argument("study_file", nargs="?", metavar="STUDY.h5", help="the study file (or --project)")
+    p.add_argument("--project", metavar="P.h5", help="a project file holding the study (instead of STUDY.h5)")
+    p.add_argument("--name", help="which study of the file (needed when it holds several)")
+
 
 def _common(p) -> None:
-    p.add_argument("--project", required=True, metavar="P.h5", help="project file: vehicle, track, damper; the "
-                                                                  "results are appended to it")
-    p.add_argument("--name", required=True, help="the study's name (letters, digits, '_', '.', '-')")
+    p.add_argument("--out", metavar="STUDY.h5", help="the study file to write: the inputs and every case (must "
+                                                     "not exist, unless --resume)")
+    p.add_argument("--resume", action="store_true", help="continue the study in the existing --out file: only the "
+                                                         "missing cases run, on the file's own inputs")
+    p.add_argument("--project", metavar="P.h5", help="the inputs: vehicle, track, damper (default: a new project's "
+                                                     "defaults); without --out, the study is appended to this file")
+    p.add_argument("--name", help="the study's name (letters, digits, '_', '.', '-'; default: its kind); "
+                                  "required with --project and no --out")
     p.add_argument("--duration", type=float, default=20.0, metavar="S", help="simulated time per case (default 20 s)")
     p.add_argument("--settling", type=float, default=2.0, metavar="S", help="settling time (default 2 s)")
     p.add_argument("--rails", choices=("rigid", "flexible"), default="rigid",
@@ -116,6 +133,12 @@ def _common(p) -> None:
                         "interpreter between cases; the same stored results)")
     p.add_argument("--scheduler", metavar="ADDRESS|local",
                    help="run on a Dask cluster at ADDRESS (or 'local': a LocalCluster here); needs semirail[dask]")
+
+
+def _seeds_option(p, required: bool = False) -> None:
+    p.add_argument("--seeds", default=None if required else "1", required=required, metavar="N|LIST",
+                   help="N irregularity seeds from the project's seed on, or a list (3,4,9 or 1:10)"
+                        + ("" if required else " (default 1: the project's seed)"))
 
 
 def _one_case_options(p) -> None:
@@ -184,25 +207,69 @@ def study_run(project, duration: float, settling: float, rigid: bool):
                        track_support=TrackSupport.rigid() if rigid else TrackSupport())
 
 
-def _seeds(text: str) -> tuple[int, ...]:
-    return tuple(int(v) for v in parse_values("--seeds", text))
+def _seeds(text: str, first_seed: int) -> tuple[int, ...]:
+    """--seeds: N (a single whole number) seeds from ``first_seed`` on, or a list ("3,4,9"; "1:10" and
+    "1:10:2" with the stop included)."""
+    text = text.strip()
+    if text.isdigit():
+        if int(text) < 1:
+            raise CliError("--seeds: at least one seed (N ≥ 1), got 0")
+        return tuple(range(first_seed, first_seed + int(text)))
+    values = parse_values("--seeds", text + ":1" if text.count(":") == 1 else text)
+    if any(v != int(v) or v < 0 for v in values):
+        raise CliError(f"--seeds: seeds are whole numbers ≥ 0, got {text!r}")
+    return tuple(int(v) for v in values)
+
+
+@dataclasses.dataclass
+class _Target:
+    """Where a study's cases go: ``path`` (a study file or the project), the study's ``name``, the
+    inputs ``project``, and whether the study file is new (written once the study is known to be good)."""
+
+    path: Path
+    name: str
+    project: object
+    new_file: bool = False
+
+
+def _target(args, kind: str) -> _Target:
+    from core.project import new_project
+
+    if args.out is None:
+        if args.resume and args.project is None:
+            raise CliError("--resume: give the study file to continue as --out STUDY.h5")
+        if args.project is None or args.name is None:
+            raise CliError("give --out STUDY.h5 (a study file), or --project P.h5 with --name NAME (the study "
+                           "appended to that project)")
+        return _Target(Path(args.project), args.name, load_project(existing_file("--project", args.project)))
+    out = Path(args.out)
+    name = args.name or kind
+    if out.exists():
+        if not args.resume:
+            raise CliError(f"--out: {out} exists; --resume continues the study it holds, or choose another file")
+        return _Target(out, name, load_project(existing_file("--out", args.out)))
+    if args.resume:
+        raise CliError(f"--resume: {out} does not exist (nothing to resume); leave out --resume to start the study")
+    output_file("--out", args.out)
+    project = load_project(existing_file("--project", args.project)) if args.project else new_project()
+    return _Target(out, name, project, new_file=True)
 
 
 def run_delay_map(args) -> int:
-    project = load_project(existing_file("--project", args.project))
-    study = sweep.delay_map(args.name, parse_values("--speeds", args.speeds, KMH),
+    target = _target(args, "delay-map")
+    study = sweep.delay_map(target.name, parse_values("--speeds", args.speeds, KMH),
                             _names("--strategies", args.strategies, STRATEGIES[1:]),
                             parse_values("--tau1", args.tau1, 1e-3), parse_values("--tau2", args.tau2, 1e-3),
-                            _seeds(args.seeds), **_base(args, project))
-    return _run(args, study, project)
+                            _seeds(args.seeds, target.project.irregularity.seed), **_base(args, target.project))
+    return _run(args, study, target)
 
 
 def run_speed_sweep(args) -> int:
-    project = load_project(existing_file("--project", args.project))
-    study = sweep.speed_sweep(args.name, parse_values("--speeds", args.speeds, KMH),
-                              _names("--strategies", args.strategies, STRATEGIES), _seeds(args.seeds),
-                              **_base(args, project))
-    return _run(args, study, project)
+    target = _target(args, "speed-sweep")
+    study = sweep.speed_sweep(target.name, parse_values("--speeds", args.speeds, KMH),
+                              _names("--strategies", args.strategies, STRATEGIES),
+                              _seeds(args.seeds, target.project.irregularity.seed), **_base(args, target.project))
+    return _run(args, study, target)
 
 
 def _with_case(args, base: dict) -> dict:
@@ -216,13 +283,14 @@ def _with_case(args, base: dict) -> dict:
 
 
 def run_seeds(args) -> int:
-    project = load_project(existing_file("--project", args.project))
-    study = sweep.seed_ensemble(args.name, _seeds(args.seeds), **_with_case(args, _base(args, project)))
-    return _run(args, study, project)
+    target = _target(args, "seed-ensemble")
+    study = sweep.seed_ensemble(target.name, _seeds(args.seeds, target.project.irregularity.seed),
+                                **_with_case(args, _base(args, target.project)))
+    return _run(args, study, target)
 
 
 def run_parameter_sweep(args) -> int:
-    project = load_project(existing_file("--project", args.project))
+    target = _target(args, "parameter-sweep")
     parameters = []
     for option, text in (("--param", args.param), ("--param2", args.param2)):
         if text is None:
@@ -231,28 +299,40 @@ def run_parameter_sweep(args) -> int:
         if not path or not values:
             raise CliError(f"{option}: expected PATH=VALUES, got {text!r}")
         parameters.append((path.strip(), parse_values(option, values)))
-    study = sweep.parameter_sweep(args.name, parameters, _seeds(args.seeds), **_with_case(args, _base(args, project)))
-    return _run(args, study, project)
+    study = sweep.parameter_sweep(target.name, parameters, _seeds(args.seeds, target.project.irregularity.seed),
+                                  **_with_case(args, _base(args, target.project)))
+    return _run(args, study, target)
 
 
-def _run(args, study, project) -> int:
+def _run(args, study, target: _Target) -> int:
+    from core.project import save_project
+    from core.project.results_store import list_studies
+
     if args.processes and args.scheduler:
         raise CliError("--processes and --scheduler: choose one (a Dask cluster runs its own processes)")
     executor = f"dask:{args.scheduler}" if args.scheduler else "processes" if args.processes else "local"
     if args.workers is not None and args.workers < 1:
         raise CliError(f"--workers must be at least 1, got {args.workers}")
+    project = target.project
     trained = project.damper.inverse.model if project.damper.inverse is not None else None
+    if target.new_file:
+        save_project(project, target.path)
     bar = _ProgressBar()
     try:
-        report = sweep.run_study(study, args.project, project.vehicle, damper=project.damper.model,
+        report = sweep.run_study(study, target.path, project.vehicle, damper=project.damper.model,
                                  trained_inverse=trained, executor=executor, workers=args.workers, progress=bar)
     except KeyboardInterrupt:
         bar.close()
-        print("semirail study: interrupted; the finished cases are stored, run the same command to resume",
+        again = "add --resume to the same command" if args.out and not args.resume else "run the same command"
+        print(f"semirail study: interrupted; the finished cases are stored in {target.path}: {again} to resume",
               file=sys.stderr)
         return 130
+    except InputError:
+        if target.new_file and not list_studies(target.path):  # refused before any case: no file left behind
+            target.path.unlink()
+        raise
     bar.close()
-    print_json({"study": study.name, "kind": study.kind, **report})
+    print_json({"study": study.name, "kind": study.kind, "file": str(target.path), **report})
     return 0
 
 
@@ -272,25 +352,78 @@ class _ProgressBar:
         sys.stderr.flush()
 
 
-def run_show(args) -> int:
-    path = existing_file("--project", args.project)
-    stored = sweep.load_study(path, args.name)
-    out = []
-    for m in maps.delay_maps(stored):
-        grid_area = float((m.tau1[-1] - m.tau1[0]) * (m.tau2[-1] - m.tau2[0]))
-        shown = {"strategy": m.strategy, "speed_kmh": round(m.speed / KMH, 6), "seeds": m.seeds,
-                 "failed_cases": m.failed, "W_reference": m.W_ref, "W_reference_half_width": m.W_ref_half_width,
-                 "W_no_delay": float(m.R[0, 0]), "effective_area_ms2": m.area * 1e6,
-                 "effective_share": m.area / grid_area if grid_area > 0 else None,
-                 "permissible_ms": {k: {"value": v * 1e3, "at_least": flag} for k, (v, flag) in m.permissible.items()},
-                 "improvement": {f"tau1={t1 * 1e3:g}ms,tau2={t2 * 1e3:g}ms": g for (t1, t2), g in m.improvement.items()},
-                 "tau1_ms": _ms(m.tau1), "tau2_ms": _ms(m.tau2), "R": _rows(m.R),
-                 "boundary_ms": [_ms(segment) for segment in m.boundary]}
-        if m.seeds > 1:
-            shown["R_half_width"] = _rows(m.R_half_width)
-        out.append(shown)
-    print_json({"study": args.name, "cases_done": len(stored.keys), "maps": out})
+def _stored(args) -> tuple[Path, str]:
+    """The file and the study that summary, export and report read."""
+    from core.project.results_store import list_studies
+
+    if (args.study_file is None) == (args.project is None):
+        raise CliError("give the study file (STUDY.h5) or --project P.h5, one of them")
+    option, text = ("STUDY.h5", args.study_file) if args.study_file is not None else ("--project", args.project)
+    path = existing_file(option, text)
+    if args.name is not None:
+        return path, args.name
+    names = list_studies(path)
+    if len(names) != 1:
+        raise CliError(f"{path}: {'holds no study' if not names else 'holds several studies'}"
+                       f"{': ' + ', '.join(names) if names else ''}; " + ("pick one with --name" if names else
+                                                                          "run one with semirail study delay-map"))
+    return path, names[0]
+
+
+def run_summary(args) -> int:
+    path, name = _stored(args)
+    stored = sweep.load_study(path, name)
+    failed = sum(s != "ok" for s in stored.status)
+    head = {"study": name, "kind": stored.definition.get("kind"), "file": str(path),
+            "cases_total": stored.cases_total, "cases_done": len(stored.keys), "cases_failed": failed,
+            "reference": stored.definition.get("reference")}
+    if stored.definition.get("kind") != "delay-map":
+        print_json(head | {"cases": _case_rows(stored)})
+        return 0
+    print_json(head | {"results": [_map_summary(m) for m in maps.delay_maps(stored)]})
     return 0
+
+
+def _map_summary(m) -> dict:
+    """One strategy at one speed of a delay map, as the summary JSON gives it (times in ms)."""
+    grid_area = float((m.tau1[-1] - m.tau1[0]) * (m.tau2[-1] - m.tau2[0]))
+    permissible = {f"tau2_{t2 * 1e3:g}": m.permissible[f"tau1_at_tau2={t2 * 1e3:g}ms"]
+                   for t2 in maps.PERMISSIBLE_TAU2 if f"tau1_at_tau2={t2 * 1e3:g}ms" in m.permissible}
+    tau2_value, tau2_at_least = m.permissible["tau2_at_tau1=0ms"]
+    shown = {"speed_kmh": round(m.speed / KMH, 6), "strategy": m.strategy, "seeds": m.seeds,
+             "failed_cases": m.failed, "reference_W": m.W_ref, "reference_W_half_width": m.W_ref_half_width,
+             "tau1_ms": _ms(m.tau1), "tau2_ms": _ms(m.tau2), "R": _rows(m.R),
+             "improvement_at_zero": m.improvement.get((0.0, 0.0)),
+             "improvement": {f"tau1={t1 * 1e3:g}ms,tau2={t2 * 1e3:g}ms": g for (t1, t2), g in m.improvement.items()},
+             "effective_area_ms2": m.area * 1e6, "effective_share": m.area / grid_area if grid_area > 0 else None,
+             "permissible_tau1_ms": {k: v * 1e3 for k, (v, _) in permissible.items()},
+             "permissible_tau2_ms_at_tau1_0": tau2_value * 1e3,
+             "permissible_at_least": {**{f"tau1_{k}": flag for k, (_, flag) in permissible.items()},
+                                      "tau2_tau1_0": tau2_at_least},
+             "boundary": [point for line in m.boundary_lines for point in _points_ms(line)],
+             "boundary_lines": [_points_ms(line) for line in m.boundary_lines]}
+    if m.seeds > 1:
+        shown["R_half_width"] = _rows(m.R_half_width)
+        shown["effective_area_band_ms2"] = [a * 1e6 for a in m.area_band]
+    return shown
+
+
+def _points_ms(line) -> list:
+    return [[round(float(a) * 1e3, 9), round(float(b) * 1e3, 9)] for a, b in line]
+
+
+def _case_rows(stored) -> list:
+    """Every stored case of a study other than a delay map: its axis values, status and W per point."""
+    v = stored.values
+    rows = []
+    for r, status in enumerate(stored.status):
+        rows.append({"strategy": STRATEGIES[int(v["strategy"][r])], "speed_kmh": round(float(v["speed"][r]) / KMH, 6),
+                     "seed": int(v["seed"][r]), "tau1_ms": float(v["tau1"][r]) * 1e3,
+                     "tau2_ms": float(v["tau2"][r]) * 1e3,
+                     "parameters": [float(a) for a in v["axes"][r] if np.isfinite(a)], "status": status,
+                     "W_lateral": [float(w) if np.isfinite(w) else None for w in v["W_lateral"][r]],
+                     "W_vertical": [float(w) if np.isfinite(w) else None for w in v["W_vertical"][r]]})
+    return rows
 
 
 def _ms(values) -> list:
@@ -303,8 +436,8 @@ def _rows(matrix) -> list:
 
 
 def run_export(args) -> int:
-    path = existing_file("--project", args.project)
-    stored = sweep.load_study(path, args.name)
+    path, name = _stored(args)
+    stored = sweep.load_study(path, name)
     folder = Path(args.csv)
     if folder.exists() and not folder.is_dir():
         raise CliError(f"--csv: {folder} is a file, not a folder")
@@ -313,37 +446,37 @@ def run_export(args) -> int:
     folder.mkdir(exist_ok=True)
     written = []
     for m in maps.delay_maps(stored):
-        stem = f"{args.name}_{m.strategy}_{round(m.speed / KMH, 6):g}kmh"
+        stem = f"{name}_{m.strategy}_{round(m.speed / KMH, 6):g}kmh"
         header = "tau1_ms \\ tau2_ms," + ",".join(f"{v:g}" for v in _ms(m.tau2))
         for what, matrix, unit in (("R", m.R, "W [-]"),
                                    ("improvement", (m.W_ref - m.R) / m.W_ref, "(W_ref - W) / W_ref [-]")):
             target = folder / f"{stem}_{what}.csv"
-            lines = [f"# {args.name}: {m.strategy} at {round(m.speed / KMH, 6):g} km/h, {unit}; rows tau1, "
+            lines = [f"# {name}: {m.strategy} at {round(m.speed / KMH, 6):g} km/h, {unit}; rows tau1, "
                      f"columns tau2; W_ref = {m.W_ref:.6g}", header]
             lines += [f"{t1:g}," + ",".join("" if not np.isfinite(v) else f"{v:.9g}" for v in row)
                       for t1, row in zip(_ms(m.tau1), matrix)]
             target.write_text("\n".join(lines) + "\n", encoding="utf-8")
             written.append(str(target))
         target = folder / f"{stem}_boundary.csv"
-        lines = [f"# {args.name}: {m.strategy} at {round(m.speed / KMH, 6):g} km/h, where R = W_ref: line segments "
+        lines = [f"# {name}: {m.strategy} at {round(m.speed / KMH, 6):g} km/h, where R = W_ref: line segments "
                  f"from (tau1_a, tau2_a) to (tau1_b, tau2_b)", "tau1_a_ms,tau2_a_ms,tau1_b_ms,tau2_b_ms"]
         lines += [",".join(f"{v:.6f}" for v in _ms(segment)) for segment in m.boundary]
         target.write_text("\n".join(lines) + "\n", encoding="utf-8")
         written.append(str(target))
-    print_json({"study": args.name, "files": written})
+    print_json({"study": name, "files": written})
     return 0
 
 
 def run_report(args) -> int:
     from app.gui.pages.study_report import write_report  # matplotlib only: no Qt
 
-    path = existing_file("--project", args.project)
-    stored = sweep.load_study(path, args.name)
+    path, name = _stored(args)
+    stored = sweep.load_study(path, name)
     try:
         pages = write_report(args.out, stored, maps_of(stored))
     except InputError as exc:
         raise CliError(f"--out: {exc}") from None
-    print_json({"study": args.name, "report": str(args.out), "pages": pages, "bytes": Path(args.out).stat().st_size})
+    print_json({"study": name, "report": str(args.out), "pages": pages, "bytes": Path(args.out).stat().st_size})
     return 0
 
 

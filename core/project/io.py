@@ -20,6 +20,8 @@ import re
 import stat
 import threading
 import typing
+from time import monotonic as _monotonic
+from time import sleep as _sleep
 from pathlib import Path
 from typing import Iterator
 
@@ -39,6 +41,10 @@ class ProjectFileError(InputError):
 
 _LOCKS: dict[str, threading.RLock] = {}
 _LOCKS_GUARD = threading.Lock()
+LOCK_WAIT_S = 30.0
+"""How long an open waits for another program that has the file open (HDF5's file lock): a study's
+writer appends a case in milliseconds and a reader (``semirail study summary``, the GUI) reads in
+well under a second, so they take turns instead of one of them failing."""
 
 
 def project_lock(path: str | os.PathLike) -> threading.RLock:
@@ -120,15 +126,41 @@ def open_readonly(path: Path) -> Iterator[h5py.File]:
 
 def _open_file(path: Path) -> h5py.File:
     try:
-        return h5py.File(path, "r")
+        return open_h5(path, "r")
     except OSError as exc:
+        if held_by_another_program(exc):
+            raise ProjectFileError(f"{path}: another program has held it open for writing for {LOCK_WAIT_S:g} s; "
+                                   f"try again when it is done") from None
         if not writer_left_open(exc):
             raise ProjectFileError(f"{path}: not a readable HDF5 project file "
                                    f"(corrupted or truncated?): {_short(exc)}") from None
     try:
-        return h5py.File(path, "r", swmr=True, libver=LIBVER)
+        return open_h5(path, "r", swmr=True, libver=LIBVER)
     except OSError as exc:
         raise ProjectFileError(f"{path}: not a readable HDF5 project file: {_short(exc)}") from None
+
+
+def open_h5(path: Path, mode: str, **options) -> h5py.File:
+    """h5py.File(path, mode, **options), waiting up to LOCK_WAIT_S while another program holds the
+    file's lock; the last OSError after that (or any other at once)."""
+    deadline, pause = None, 0.005
+    while True:
+        try:
+            return h5py.File(path, mode, **options)
+        except OSError as exc:
+            if not held_by_another_program(exc):
+                raise
+            now = _monotonic()
+            deadline = now + LOCK_WAIT_S if deadline is None else deadline
+            if now >= deadline:
+                raise
+            _sleep(pause)
+            pause = min(2 * pause, 0.1)
+
+
+def held_by_another_program(exc: OSError) -> bool:
+    """True when HDF5 refused a file because another process holds its lock."""
+    return "unable to lock file" in str(exc)
 
 
 def copy_content(source: h5py.File, target: h5py.File) -> None:

@@ -28,8 +28,8 @@ import h5py
 import numpy as np
 
 from core.errors import InputError
-from core.project.io import (ProjectFileError, check_header, copy_content, open_readonly,
-                             project_lock, replace_file, writer_left_open)
+from core.project.io import (LOCK_WAIT_S, ProjectFileError, check_header, copy_content, held_by_another_program,
+                             open_h5, open_readonly, project_lock, replace_file, writer_left_open)
 from core.project.schema import LIBVER, SCHEMA_VERSION
 
 RESULTS = "results"
@@ -247,13 +247,14 @@ class ResultsWriter:
     def _open_for_append(self) -> h5py.File:
         """The file open for writing in SWMR mode; a file a killed writer left flagged is first rewritten."""
         try:
-            f = h5py.File(self.path, "a", libver=LIBVER)
+            f = open_h5(self.path, "a", libver=LIBVER)
         except OSError as exc:
             if not writer_left_open(exc):
-                why = "the file is in use by another program" if "lock" in str(exc) else str(exc).splitlines()[0]
+                why = (f"another program has held it open for {LOCK_WAIT_S:g} s" if held_by_another_program(exc)
+                       else str(exc).splitlines()[0])
                 raise ProjectFileError(f"{self.path}: cannot store results: {why}") from None
             replace_file(self.path, self._copy_as_is)
-            f = h5py.File(self.path, "a", libver=LIBVER)
+            f = open_h5(self.path, "a", libver=LIBVER)
         f.swmr_mode = True
         return f
 

@@ -143,7 +143,7 @@ def test_a_dask_cluster_stores_the_same_cases_as_local_threads(tmp_path, car):
 
 
 def test_the_cli_runs_a_delay_map_and_shows_what_the_stored_cases_give(tmp_path, capsys):
-    # second computation: the improvements `study show` reports against W read back from the stored
+    # second computation: the improvements `study summary` reports against W read back from the stored
     # cases (1 − W / W_reference); the speed is reported as typed (km/h), not as its m/s rounding
     from app.cli import main
 
@@ -152,22 +152,29 @@ def test_the_cli_runs_a_delay_map_and_shows_what_the_stored_cases_give(tmp_path,
                  "--strategies", "sh", "--tau1", "0,20", "--tau2", "0", "--duration", "19", "--settling", "1",
                  "--workers", "1"]) == 0
     capsys.readouterr()
-    assert main(["study", "show", "--project", str(path), "--name", "dm"]) == 0
-    (shown,) = json.loads(capsys.readouterr().out)["maps"]
+    assert main(["study", "summary", "--project", str(path), "--name", "dm"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert (summary["cases_total"], summary["cases_done"], summary["cases_failed"]) == (3, 3, 0)
+    (shown,) = summary["results"]
     assert shown["strategy"] == "sh" and shown["speed_kmh"] == 250.0 and shown["failed_cases"] == 0
     stored = sweep.load_study(path, "dm")
     w = {(s, round(t1 * 1e3)): value[0] for s, t1, value in   # W at the first measuring point, as shown
          zip(stored.values["strategy"], stored.values["tau1"], stored.values["W_lateral"])}
     from core.control import STRATEGIES
     reference, sh = STRATEGIES.index("passive"), STRATEGIES.index("sh")
-    assert shown["W_reference"] == pytest.approx(w[(reference, 0)], rel=1e-12)
+    assert shown["reference_W"] == pytest.approx(w[(reference, 0)], rel=1e-12)
     for tau1 in (0, 20):
         assert shown["improvement"][f"tau1={tau1}ms,tau2=0ms"] == pytest.approx(
             1.0 - w[(sh, tau1)] / w[(reference, 0)], rel=1e-9)
     # R: rows τ1, columns τ2, the stored W; the boundary is empty where every case beats the reference
     assert shown["tau1_ms"] == [0.0, 20.0] and shown["tau2_ms"] == [0.0]
     assert shown["R"] == [[w[(sh, 0)]], [w[(sh, 20)]]]
-    assert main(["study", "show", "--project", str(path), "--name", "other"]) == 2
+    assert shown["improvement_at_zero"] == shown["improvement"]["tau1=0ms,tau2=0ms"]
+    assert shown["boundary"] == [] and shown["effective_share"] is None  # one τ2: the grid has no area
+    assert shown["permissible_tau1_ms"] == {"tau2_0": 20.0} and shown["permissible_at_least"]["tau1_tau2_0"]
+    assert main(["study", "show", "--project", str(path), "--name", "dm"]) == 0  # the older name
+    assert json.loads(capsys.readouterr().out) == summary
+    assert main(["study", "summary", "--project", str(path), "--name", "other"]) == 2
     assert "other" in capsys.readouterr().err   # a study that is not there is named
 
     # export: the same R in a CSV (9 significant digits), the boundary's file with its header
@@ -208,3 +215,82 @@ def test_a_case_key_is_the_content_key_of_its_whole_inputs(car):
                                                        "damper": sweep._plain(c.damper),
                                                        "inverse": sweep._plain(c.inverse)}}
         assert case.key == content_key(whole)
+
+
+_KILLED_STUDY = ["study", "delay-map", "--speeds", "250", "--strategies", "sh", "--tau1", "0:40:10", "--tau2", "0",
+                 "--duration", "19", "--settling", "1", "--workers", "1"]
+
+
+def _stored_cases(path: Path) -> int:
+    """How many cases the study file holds so far (0 while it is being written for the first time)."""
+    from core.project import ProjectFileError
+    from core.project.results_store import list_studies
+    try:
+        return len(sweep.load_study(path, "delay-map").keys) if path.is_file() and list_studies(path) else 0
+    except (OSError, ProjectFileError):   # the file is being put in place, or the writer holds it this moment
+        return 0
+
+
+def test_a_study_file_killed_mid_study_resumes_to_the_uninterrupted_result(tmp_path, capsys):
+    # `--out STUDY.h5` as a user runs it: a real kill -9 of the CLI process once it has stored two
+    # cases, then the same command with --resume runs only the missing cases; a second file run in one
+    # go stores the same values bit for bit (the case keys, the W of every case)
+    import os
+    import signal
+    import time
+
+    from app.cli import main
+
+    root = Path(__file__).resolve().parents[2]
+    killed, whole = tmp_path / "killed.h5", tmp_path / "whole.h5"
+    child = subprocess.Popen([sys.executable, "-m", "app.cli", *_KILLED_STUDY, "--out", str(killed)], cwd=root,
+                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 400
+        while _stored_cases(killed) < 2:   # reading while it writes: the two take turns (LOCK_WAIT_S)
+            assert child.poll() is None, f"the study ended before it could be killed: {child.stderr.read()}"
+            assert time.monotonic() < deadline, "the study stored no two cases in 400 s"
+            time.sleep(0.05)
+    finally:
+        if child.poll() is None:
+            os.kill(child.pid, signal.SIGKILL)
+        child.wait()
+        child.stderr.close()
+    done_before = _stored_cases(killed)
+    assert 2 <= done_before < 6
+    # without --resume an existing file is refused and left as it is
+    before = killed.read_bytes()
+    assert main([*_KILLED_STUDY, "--out", str(killed)]) == 2
+    assert "--resume" in capsys.readouterr().err and killed.read_bytes() == before
+    assert main([*_KILLED_STUDY, "--out", str(killed), "--resume"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert (report["skipped"], report["run"], report["total"]) == (done_before, 6 - done_before, 6)
+    assert main([*_KILLED_STUDY, "--out", str(whole)]) == 0
+    capsys.readouterr()
+    a, b = sweep.load_study(killed, "delay-map"), sweep.load_study(whole, "delay-map")
+    assert sorted(a.keys) == sorted(b.keys) and a.cases_total == b.cases_total == 6
+    order_a, order_b = np.argsort(a.keys), np.argsort(b.keys)
+    for column in ("W_lateral", "W_vertical", "max_unloading", "tau1"):
+        np.testing.assert_array_equal(a.values[column][order_a], b.values[column][order_b])
+    # the summary of a study file needs no name when it holds one study
+    assert main(["study", "summary", str(killed)]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert (summary["cases_total"], summary["cases_done"]) == (6, 6)
+    assert summary["results"][0]["tau1_ms"] == [0.0, 10.0, 20.0, 30.0, 40.0]
+    # --resume of a file that does not exist, and a file with no study, are refused with a message
+    assert main([*_KILLED_STUDY, "--out", str(tmp_path / "new.h5"), "--resume"]) == 2
+    assert "does not exist" in capsys.readouterr().err and not (tmp_path / "new.h5").exists()
+    assert main(["study", "summary", str(_project(tmp_path, "empty.h5"))]) == 2
+    assert "holds no study" in capsys.readouterr().err
+
+
+def test_seeds_are_n_from_the_projects_seed_or_a_list():
+    from app.commands._common import CliError
+    from app.commands.study import _seeds
+
+    assert _seeds("3", 5) == (5, 6, 7)
+    assert _seeds("1:4", 5) == (1, 2, 3, 4) and _seeds("2:8:3", 5) == (2, 5, 8)
+    assert _seeds("2,9", 0) == (2, 9)
+    for bad in ("0", "1.5,2", "-1,2", "x"):
+        with pytest.raises(CliError, match="--seeds"):
+            _seeds(bad, 1)
