@@ -48,6 +48,9 @@ def run_gui(project_path: str | None) -> int:
     app = QApplication.instance() or QApplication(sys.argv[:1])
     app.setOrganizationName(ORGANIZATION)
     app.setApplicationName(APPLICATION)
+    # the installed desktop entry's name (packaging/semirail.desktop): Wayland compositors and task bars
+    # match the window to it for its icon and grouping
+    app.setDesktopFileName("semirail")
     app.setWindowIcon(QIcon(str(RESOURCES_DIR / "icons" / "semirail.svg")))
     pg.setConfigOptions(antialias=True)
     window = open_main_window(project_path)
