@@ -9,7 +9,7 @@ import math
 import numpy as np
 
 from core.evaluate import RideIndexSettings, sperling_index
-from core.evaluate.safety import SafetyIndex, evaluate_safety
+from core.evaluate.safety import EVALUATIONS, SafetyIndex, evaluate_safety
 from core.sim.run import MEASURING_POINTS, RunResult
 from core.studies.results import RunSummary
 
@@ -20,10 +20,17 @@ TOWARD_CENTRE = np.array([-1.0, 1.0])
 track centre (y points to the left), as RunResult.derailment_coefficient takes it."""
 
 
-def summarize_run(result: RunResult, ride: RideIndexSettings = RideIndexSettings()) -> RunSummary:
+RAW_ONLY = tuple(e for e in EVALUATIONS if e.rule == "raw")
+"""The safety rules a sweep case keeps (max_derailment, max_unloading): the standards' filters and
+statistics of the other rules cost about a fifth of a 20 s case and a study stores none of them."""
+
+
+def summarize_run(result: RunResult, ride: RideIndexSettings = RideIndexSettings(),
+                  evaluations=EVALUATIONS) -> RunSummary:
     """The indices of a run: Sperling W lateral/vertical at every measuring point (18 s sections
-    after the run's settling time), Q/P and ΔP/P after settling by every rule of core.evaluate.safety
-    (max_derailment and max_unloading: the raw maxima), status, where the run ended and timing.
+    after the run's settling time), Q/P and ΔP/P after settling by every rule of ``evaluations``
+    (core.evaluate.safety; they must include the raw ones: max_derailment and max_unloading are the raw
+    maxima), status, where the run ended and timing.
 
     W is NaN when the run ended before one section was complete (a diverged run, say).
     """
@@ -34,7 +41,7 @@ def summarize_run(result: RunResult, ride: RideIndexSettings = RideIndexSettings
         for axis, direction, out in ((1, "lateral", lateral), (2, "vertical", vertical)):
             signal = result.body_acceleration[after, point, axis]
             out.append(_ride_index(signal, settings.output_rate, direction, ride, result.status))
-    safety = _safety(result)
+    safety = _safety(result, evaluations)
     raw = {index.index: index.value for index in safety if index.rule == "raw"}
     return RunSummary(
         speed=settings.speed, duration=settings.duration, seed=settings.irregularity.seed,
@@ -53,13 +60,13 @@ def _ride_index(signal: np.ndarray, fs: float, direction: str, ride: RideIndexSe
     return sperling_index(signal, fs, direction, dataclasses.replace(ride, settling_time=0.0)).W
 
 
-def _safety(result: RunResult):
-    """Q/P and ΔP/P of every wheel by every rule, from the contact forces of the run."""
+def _safety(result: RunResult, evaluations):
+    """Q/P and ΔP/P of every wheel by every rule of ``evaluations``, from the contact forces of the run."""
     columns = result.contact_columns
     load = result.contact[..., columns.index("P")]
     lateral = result.contact[..., columns.index("Q")] * TOWARD_CENTRE
     return evaluate_safety(result.t, result.s, load, lateral, result.unloading_ratio,
-                           result.settings.settling_time)
+                           result.settings.settling_time, evaluations)
 
 
 def _event_position(result: RunResult) -> float:

@@ -49,7 +49,7 @@ from core.errors import InputError
 from core.project.results_store import Column, ResultsWriter, canonical_json, key_of_canonical, read_study
 from core.sim.run import MEASURING_POINTS, Controller, RunSettings, simulate
 from core.sim.track_support import TrackSupport
-from core.studies.summary import summarize_run
+from core.studies.summary import RAW_ONLY, summarize_run
 
 KINDS = ("delay-map", "speed-sweep", "seed-ensemble", "parameter-sweep")
 COLUMNS = (Column("strategy", "1"), Column("speed", "m/s"), Column("seed", "1"), Column("tau1", "s"), Column("tau2", "s"),
@@ -273,7 +273,7 @@ def run_case(case: CaseInputs, table=None) -> tuple[str, dict]:
            "axes": [float(v) for v in list(_numeric_axes(case.values)) + [math.nan] * 2][:2]}
     try:
         result = simulate(case.vehicle, case.run, table=table, controller=case.controller)
-        summary = summarize_run(result)
+        summary = summarize_run(result, evaluations=RAW_ONLY)
     except Exception:  # noqa: BLE001 - kept as the case's status, the sweep goes on
         nan = [math.nan] * len(MEASURING_POINTS)
         return ERROR, row | {"W_lateral": nan, "W_vertical": nan, "max_derailment": math.nan,

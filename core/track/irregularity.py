@@ -28,6 +28,7 @@ minutes. The track is periodic with period N·dx.
 from __future__ import annotations
 
 import math
+import threading
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -153,8 +154,34 @@ def generate_irregularity(settings: IrregularitySettings) -> TrackIrregularity:
     docstring). Each component uses its own stream spawned from
     ``settings.seed``; the phases of every FFT harmonic are drawn whatever the
     band, so a harmonic keeps its phase when the band changes. Arrays of
-    shape (N,) with N = sample_count(length, dx).
+    shape (N,) with N = sample_count(length, dx), read-only: the last few tracks
+    are kept (``_RECENT``) and handed out again for the same settings, so a study's
+    hundreds of cases on one seed synthesise it once (an 8 km track at 0.25 m is
+    an FFT of 32 001 points: about 0.1 s, a quarter of a 20 s case's own time).
     """
+    try:
+        key = hash(settings)
+    except TypeError:  # a spectrum holding arrays (a PSD table): not kept
+        return _synthesise(settings)
+    with _RECENT_LOCK:
+        for kept_settings, track in _RECENT:
+            if hash(kept_settings) == key and kept_settings == settings:
+                return track
+    track = _synthesise(settings)
+    with _RECENT_LOCK:
+        _RECENT.insert(0, (settings, track))
+        del _RECENT[_RECENT_SIZE:]
+    return track
+
+
+_RECENT: list = []
+"""(settings, track) of the latest tracks generated, newest first."""
+_RECENT_SIZE = 4
+_RECENT_LOCK = threading.Lock()
+
+
+def _synthesise(settings: IrregularitySettings) -> TrackIrregularity:
+    """generate_irregularity without the recent tracks."""
     n = sample_count(settings.length, settings.dx)
     omega, in_band, delta_omega = band_harmonics(settings)
     streams = np.random.SeedSequence(settings.seed).spawn(len(COMPONENTS))
@@ -166,6 +193,8 @@ def generate_irregularity(settings: IrregularitySettings) -> TrackIrregularity:
         # irfft(X)[j] = (1/N)·Σ (X_k e^{iΩ_k s_j} + c.c.), so X_k = (N/2)·a_k·e^{iφ_k} gives Σ a_k cos(Ω_k s_j + φ_k)
         components[name] = np.fft.irfft(0.5 * n * amplitude * np.exp(1j * phases), n=n)
     s = settings.dx * np.arange(n)
+    for values in (s, *components.values()):
+        values.setflags(write=False)
     return TrackIrregularity(s=s, half_gauge=settings.half_gauge, **components)
 
 

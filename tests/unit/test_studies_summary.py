@@ -44,6 +44,19 @@ def test_every_rule_is_evaluated_and_the_raw_maxima_are_the_runs_own(vehicle, ta
     assert summary.realtime_factor == pytest.approx(3.0 / summary.wall_time_s)
 
 
+def test_a_sweep_cases_raw_only_summary_keeps_the_same_maxima_and_ride_indices(vehicle, table):
+    # second path: the same run summarised by every rule; the raw-only summary a study case uses must
+    # give the same W and raw maxima, bit for bit, and only the raw indices
+    from core.studies.summary import RAW_ONLY, summarize_run
+
+    result, full = single_run(vehicle, _settings(), table=table)
+    raw_only = summarize_run(result, evaluations=RAW_ONLY)
+    assert [(i.rule, i.index) for i in raw_only.safety] == [("raw", "derailment"), ("raw", "unloading")]
+    assert (raw_only.max_derailment, raw_only.max_unloading) == (full.max_derailment, full.max_unloading)
+    np.testing.assert_array_equal(raw_only.ride_lateral, full.ride_lateral)
+    np.testing.assert_array_equal(raw_only.ride_vertical, full.ride_vertical)
+
+
 def test_a_failed_run_says_when_and_where_it_ended(vehicle, table):
     # a flange-climb check of 10 µm trips at the first check, at the settling time
     result, summary = single_run(vehicle, _settings(flange_climb_limit=1e-5), table=table)

@@ -147,9 +147,25 @@ def test_amplitude_scale_scales_every_component():
 
 # --- seeds and independence ----------------------------------------------------------------
 
+def test_a_recent_track_is_handed_out_again_and_cannot_be_changed():
+    # a study's cases on one seed share its track: the same settings give the same (read-only) arrays,
+    # other settings their own, and a track pushed out of the recent ones is synthesised again, equal
+    first = generate_irregularity(_settings(seed=11, length=1000.0))
+    assert generate_irregularity(_settings(seed=11, length=1000.0)) is first
+    assert generate_irregularity(_settings(seed=11, length=1200.0)) is not first
+    with pytest.raises(ValueError):
+        first.vertical[0] = 1.0
+    for seed in range(20, 30):
+        generate_irregularity(_settings(seed=seed, length=500.0))
+    again = generate_irregularity(_settings(seed=11, length=1000.0))
+    assert again is not first and all(np.array_equal(again.component(c), first.component(c)) for c in COMPONENTS)
+
+
 def test_same_seed_gives_identical_arrays_and_another_seed_differs():
+    from core.track.irregularity import _synthesise
+
     first = generate_irregularity(_settings(seed=7, length=2000.0))
-    again = generate_irregularity(_settings(seed=7, length=2000.0))
+    again = _synthesise(_settings(seed=7, length=2000.0))  # synthesised afresh, not the recent track
     other = generate_irregularity(_settings(seed=8, length=2000.0))
     for c in COMPONENTS:
         assert np.array_equal(first.component(c), again.component(c))
