@@ -11,6 +11,9 @@ Reading takes the first ``len(key)`` rows and so never sees a half-written case.
 
 One writer per study: the study engine's single writer. Appending to a file
 that another program is writing at the same time is refused by HDF5's locking.
+``delete_study`` removes a study's group by rewriting the file without it (a
+temporary file moved over the old one under ``project_lock``, as a save does),
+and refuses a study that a writer of this process has open.
 """
 
 from __future__ import annotations
@@ -20,6 +23,7 @@ import hashlib
 import json
 import os
 import re
+import weakref
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Mapping, Sequence
@@ -95,6 +99,13 @@ def key_of_canonical(text: str) -> str:
     return hashlib.sha256(text.encode("ascii")).hexdigest()
 
 
+def check_study_key(study: str) -> None:
+    """InputError unless ``study`` can name a study of the results area (its group's name)."""
+    if not isinstance(study, str) or not _NAME.fullmatch(study):
+        raise InputError(f"study key {study!r}: letters, digits, '_', '.' or '-' (starting with a letter "
+                         f"or digit), at most 64")
+
+
 def list_studies(path: str | os.PathLike) -> tuple[str, ...]:
     """The keys of the studies stored in the project file at ``path`` (none in a schema-1 file)."""
     with open_readonly(Path(path)) as f:
@@ -129,6 +140,35 @@ def stored_keys(path: str | os.PathLike, study: str) -> frozenset[str]:
         return frozenset(_text(k) for k in group["key"][: group["key"].shape[0]])
 
 
+def is_being_written(path: str | os.PathLike, study: str) -> bool:
+    """Whether a ResultsWriter of this process has ``study`` of the project file at ``path`` open."""
+    where = os.path.realpath(path)
+    return any(w.study == study and os.path.realpath(w.path) == where for w in list(_OPEN_WRITERS))
+
+
+def delete_study(path: str | os.PathLike, study: str) -> int:
+    """Remove ``study`` and all its cases from the project file at ``path``; returns how many cases it had.
+
+    The file is rewritten without the study's group and moved over the old one in one step (like a
+    save: a failure leaves the file as it was), under ``project_lock``, so no append or save interleaves.
+    Refused (InputError) while a writer of this process has the study open (it is running); the last
+    study gone, the results area goes too, as in a file before any study.
+    """
+    path = Path(path)
+    with project_lock(path):
+        if is_being_written(path, study):
+            raise InputError(f"{path}: study {study} is running; stop it before deleting it")
+        with open_readonly(path) as f:
+            cases = int(_study_group(f, path, study)["key"].shape[0])
+        replace_file(path, lambda target: _copy_without_study(path, study, target))
+    return cases
+
+
+_OPEN_WRITERS: "weakref.WeakSet[ResultsWriter]" = weakref.WeakSet()
+"""The writers of this process not yet closed; held weakly so that a writer dropped without close() does not
+block deleting its study forever."""
+
+
 class ResultsWriter:
     """The one writer of a study's cases into the project file at ``path``.
 
@@ -150,14 +190,23 @@ class ResultsWriter:
         self.definition = definition if isinstance(definition, str) else json.dumps(definition, sort_keys=True)
         self.columns = tuple(columns)
         self.planned = None if planned is None else (len(planned), _digest_of_keys(planned))
-        if not _NAME.fullmatch(study):
-            raise InputError(f"study key {study!r}: letters, digits, '_', '.' or '-' (starting with a letter "
-                             f"or digit), at most 64")
+        check_study_key(study)
         if len({c.name for c in self.columns}) != len(self.columns):
             raise InputError(f"study {study}: column names repeat")
         with project_lock(self.path):
             self._open_study()
         self._keys = set(stored_keys(self.path, study))
+        _OPEN_WRITERS.add(self)
+
+    def close(self) -> None:
+        """End this writer: its study may then be deleted (a writer also ends when it is garbage-collected)."""
+        _OPEN_WRITERS.discard(self)
+
+    def __enter__(self) -> "ResultsWriter":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
 
     @property
     def keys(self) -> frozenset[str]:
@@ -261,6 +310,24 @@ class ResultsWriter:
     def _copy_as_is(self, target: h5py.File) -> None:
         with open_readonly(self.path) as source:
             copy_content(source, target)
+
+
+def _copy_without_study(path: Path, study: str, target: h5py.File) -> None:
+    """Copy the project file at ``path`` into the empty ``target``, leaving out the group of ``study``."""
+    with open_readonly(path) as source:
+        for key, value in source.attrs.items():
+            target.attrs[key] = value
+        for name in source:
+            if name != RESULTS:
+                source.copy(source[name], target, name=name)
+        others = [name for name in source[RESULTS] if name != study]
+        if not others:
+            return
+        results = target.create_group(RESULTS)
+        for key, value in source[RESULTS].attrs.items():
+            results.attrs[key] = value
+        for name in others:
+            source.copy(source[RESULTS][name], results, name=name)
 
 
 def _digest_of_keys(keys: Sequence[str]) -> str:

@@ -11,16 +11,20 @@ File layout (readable with plain h5py)::
     /vehicle              core.vehicle.VehicleDescription   (bodies, elements, wheel-rail pair)
     /damper               core.damper.section.DamperSection (rig records, model, fit, inverse)
     /control              core.control.ControlSettings      (semi-active controller of the lateral dampers)
-    /studies              core.studies.results.StudyResults  (latest run, speed sweep, critical speed, curve)
+    /studies              core.studies.results.StudyResults  (latest run, speed sweep, critical speed, curve;
+                          drafts: the study page's studies not started, each its name and definition JSON)
     /results              the cases of studies, appended one at a time (below); absent before any
     /results_v1           a schema-1 file's free-form /results, kept as it was (never read)
 
 A section missing from a file (one written before the section existed, such as
 /control in the first schema-2 files) reads as the section's default, as a member
-missing from a section group does (core.project.codec); so adding a section needs
-no migration. Each section group is a description written by core.project.codec; every
-numeric dataset carries its unit in the attribute ``unit`` (SI; "1" for a
-dimensionless number; core.project.units has the conventions).
+missing from a section group does (core.project.codec); so adding a section, or a
+member with a default, needs no migration. /studies/drafts is such a member: a
+file saved before drafts were kept has none and reads as a project without
+drafts, and the schema version stays 2. Each section group is a description
+written by core.project.codec; every numeric dataset carries its unit in the
+attribute ``unit`` (SI; "1" for a dimensionless number; core.project.units has
+the conventions).
 
 The results area (core.project.results_store) holds one group per study::
 
@@ -38,7 +42,9 @@ datasets beyond it (a case cut off by a crash) are ignored and overwritten by
 the next append. The file is written in HDF5's 1.10 format (``LIBVER``) so that
 an append runs in single-writer/multiple-reader (SWMR) mode, where the file on
 disk stays consistent if the writer is killed. Saving the project copies the
-results area over unchanged (core.project.io). Schema 1 had no results area
+results area over unchanged (core.project.io); deleting a study
+(results_store.delete_study) rewrites the file without its group, atomically,
+like a save. Schema 1 had no results area
 (``MIGRATIONS`` in core.project.migrations reads it).
 """
 

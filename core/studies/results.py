@@ -2,15 +2,19 @@
 
 Speeds in m/s, times in s, indices dimensionless; arrays shape (n,) over the
 study's samples. Every record is plain data (core.project.codec stores it).
+The drafts of the study page (``StudyDraft``: studies defined but not started)
+are kept here too, so that they are saved with the project.
 """
 
 from __future__ import annotations
 
+import json
 import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from core.errors import InputError
 from core.evaluate.safety import SafetyIndex
 from core.params import param
 
@@ -115,11 +119,48 @@ class CurveResult:
     max_unloading: float = math.nan
 
 
+@dataclass(frozen=True)
+class StudyDraft:
+    """A study defined on the study page but not started: its name and its definition as JSON text.
+
+    The definition is the page's form (app.gui.pages.study_setup.StudySetup.to_json), not the
+    engine's Study.definition: building that needs the project's inputs and a grid the engine
+    accepts, and a draft must keep whatever the user typed, including "the project's controller at
+    start". The core only checks that it is a JSON object; the page reads it. Started, the study
+    leaves the drafts: its definition and cases go to the results area (core.project.results_store).
+    """
+
+    name: str
+    definition: str
+
+    def __post_init__(self):
+        if not isinstance(self.name, str) or not self.name.strip():
+            raise InputError("study draft: name must not be empty")
+        try:
+            data = json.loads(self.definition)
+        except (TypeError, ValueError) as exc:
+            raise InputError(f"study draft {self.name}: definition is not JSON text ({exc})") from None
+        if not isinstance(data, dict):
+            raise InputError(f"study draft {self.name}: definition must be a JSON object, "
+                             f"got {type(data).__name__}")
+
+
 @dataclass(frozen=True, eq=False)
 class StudyResults:
-    """The latest result of each passive-vehicle study of a project (None before it ran)."""
+    """The latest result of each passive-vehicle study of a project (None before it ran), and the
+    drafts of the study page in the order they were made (names unique)."""
 
     last_run: RunSummary | None = None
     speed_sweep: SpeedSweepResult | None = None
     critical_speed: CriticalSpeedResult | None = None
     curve: CurveResult | None = None
+    drafts: tuple[StudyDraft, ...] = ()
+
+    def __post_init__(self):
+        object.__setattr__(self, "drafts", tuple(self.drafts))
+        if not all(isinstance(d, StudyDraft) for d in self.drafts):
+            raise InputError("study drafts: every draft must be a StudyDraft")
+        names = [d.name for d in self.drafts]
+        repeated = sorted({n for n in names if names.count(n) > 1})
+        if repeated:
+            raise InputError(f"study drafts: names repeat ({', '.join(repeated)})")

@@ -1,5 +1,6 @@
-"""Studies ▸ Sweeps: drafts with undo, a tiny real delay map started, stopped as when the app closes,
-resumed from the file in a new window; the views filling in as cases arrive; the 3-D surface drawn (under
+"""Studies ▸ Sweeps: drafts with undo, saved with the project and back when it is opened; a tiny real
+delay map started (its draft leaves the drafts), stopped as when the app closes, resumed from the file in
+a new window; a stored study deleted after its confirmation; the views filling in as cases arrive; the 3-D surface drawn (under
 Xvfb with Mesa); exports (map PNG/SVG/PDF/CSV, surface PNG, report PDF) opened back; saving during and
 after a study keeps its cases.
 
@@ -15,11 +16,12 @@ import numpy as np
 import pytest
 from PySide6.QtCore import QCoreApplication, QPointF, Qt
 from PySide6.QtGui import QImage
-from PySide6.QtWidgets import QGraphicsPathItem
+from PySide6.QtWidgets import QGraphicsPathItem, QMessageBox
 
 from app.gui.main_window import MainWindow
 from app.gui.pages.study_jobs import StudyState
 from app.gui.pages.study_figures import region_outlines
+from app.gui.pages.study_setup import StudySetup
 from app.gui.project_model import ProjectModel
 from app.gui.widgets.figure import HeatMap
 from core.project import load_project, save_project
@@ -50,9 +52,11 @@ def open_page(qtbot, path):
 
 
 def tiny_draft(page):
+    """A draft of the tiny study, saved with the project (a study starts only on a saved project)."""
     page.new_draft()
     page._replace_setup(dataclasses.replace(page.current_setup(), **TINY), "tiny grid")
     page.workers_box.setValue(1)  # one case in flight: a stop leaves cases to resume
+    assert page.window().save_to(page.model.path)
     return page.current
 
 
@@ -90,6 +94,9 @@ def test_a_study_stopped_by_closing_resumes_in_a_new_window_and_saving_keeps_its
     window, page = open_page(qtbot, saved)
     name = tiny_draft(page)
     page.start()
+    # started, the draft is a study of the file: out of the drafts, the project saved without it
+    assert name not in page.drafts and load_project(saved).studies.drafts == ()
+    assert not window.model.modified and not page.undo_stack.canUndo()
     qtbot.waitUntil(lambda: page.states[name].progress is not None, timeout=120000)
     QCoreApplication.instance().aboutToQuit.emit()          # what closing the application does
     qtbot.waitUntil(lambda: not page.run_runner.busy, timeout=60000)
@@ -235,4 +242,127 @@ def test_a_grid_point_clicked_on_the_map_opens_as_its_run_with_the_studys_W(qtbo
     assert runs.choice_form.value.speed == pytest.approx(300 / 3.6) and not runs.choice_form.value.flexible_track
     assert runs._run_summary.ride_lateral[0] == m.R[1, 0]       # the stored case's W, bit for bit
     assert "the study's stored case" in runs.case_label.text() and "τ1 = 20 ms" in runs.case_label.text()
+    window.model.undo_stack.setClean()
+
+
+# ---------------------------------------------------------------------- drafts in the project file
+def test_a_draft_is_saved_with_the_project_and_back_when_it_is_opened(qtbot, saved):
+    window, page = open_page(qtbot, saved)
+    page.new_draft()
+    name = page.current
+    page._edit(tau1_stop=0.1, strategies=("sh",))
+    assert window.model.modified and window.isWindowModified()     # a draft is an edit of the project
+    assert window.save_to(saved) and not window.model.modified
+    assert [d.name for d in load_project(saved).studies.drafts] == [name]
+    edited = page.current_setup()
+    window.close()
+
+    window, page = open_page(qtbot, saved)                         # a new window on the file
+    assert page.drafts == {name: edited} and page.current == name
+    assert page.study_list.item(0).text() == f"{name} — draft" and not window.model.modified
+    assert page.current_setup().tau1_stop == pytest.approx(0.1)
+    # New and Open in the same window: the drafts go with their project and come back with it
+    assert window.new_project()
+    assert page.drafts == {} and page.study_list.count() == 0
+    assert window.open_path(saved, ask=False)
+    assert page.drafts == {name: edited} and page.current == name
+
+
+def test_undoing_a_new_draft_takes_it_out_of_the_project(qtbot, saved):
+    window, page = open_page(qtbot, saved)
+    page.new_draft()
+    name = page.current
+    assert window.model.modified and page.study_list.count() == 1
+    assert window.model.undo_stack.undoText() == "New study"      # Edit ▸ Undo names it
+    page.undo_button.click()
+    assert page.drafts == {} and page.study_list.count() == 0 and page.current == ""
+    assert not window.model.modified and window.model.section("studies").drafts == ()
+    window.model.undo_stack.redo()
+    assert list(page.drafts) == [name] and page.current == name and window.model.modified
+    window.model.undo_stack.setClean()
+
+
+def test_a_started_draft_leaves_the_drafts_and_comes_back_if_its_study_never_started(qtbot, saved, monkeypatch,
+                                                                                      messages):
+    import app.gui.pages.study_page as study_page
+    from core.errors import InputError
+
+    def refused(**_kwargs):
+        raise InputError("the file is in use by another program")
+
+    monkeypatch.setattr(study_page, "run_study_job", refused)
+    window, page = open_page(qtbot, saved)
+    name = tiny_draft(page)
+    page.start()
+    assert load_project(saved).studies.drafts == () and not page.undo_stack.canUndo()
+    qtbot.waitUntil(lambda: not page.run_runner.busy, timeout=20000)
+    # the study never reached the file: its draft is back (an edit of the project, to be saved)
+    assert messages.kinds() == ["warning"] and "in use by another program" in messages.calls[0][2]
+    assert page.drafts[name] == dataclasses.replace(StudySetup(name=name), **TINY)
+    assert window.model.modified and [d.name for d in window.model.section("studies").drafts] == [name]
+    window.model.undo_stack.setClean()
+
+
+def test_a_draft_this_page_cannot_read_is_listed_and_kept(qtbot, tmp_path):
+    from core.studies.results import StudyDraft
+    path = tmp_path / "future.h5"
+    project = build_example_project()
+    future = StudyDraft("future", '{"kind": "delay-map", "hologram": true}')    # a newer SemiRail's field
+    save_project(dataclasses.replace(project, studies=dataclasses.replace(project.studies, drafts=(future,))), path)
+    window, page = open_page(qtbot, path)
+    assert page.study_list.item(0).text() == "future — draft (cannot be read)"
+    assert "unknown field hologram" in page.definition_note.text()
+    assert page.delete_button.text() == "Delete draft" and not page.start_button.isEnabled()
+    page.new_draft()                                   # other edits keep it as it was
+    assert window.save_to(path)
+    assert load_project(path).studies.drafts[-1] == future
+    page.current = "future"
+    page.delete_current()
+    assert [d.name for d in window.model.section("studies").drafts] == ["delay-map"]
+    window.model.undo_stack.setClean()
+
+
+# ---------------------------------------------------------------------- deleting a stored study
+def store(path, stored: sweep.StoredStudy) -> str:
+    """Write the cases of ``stored`` into the results area of the project file at ``path``; its name."""
+    from core.project.results_store import ResultsWriter
+    name = stored.definition["name"]
+    with ResultsWriter(path, name, stored.definition, sweep.COLUMNS) as writer:
+        for i, key in enumerate(stored.keys):
+            writer.append(key, stored.status[i], {c.name: stored.values[c.name][i] for c in sweep.COLUMNS})
+    return name
+
+
+def test_deleting_a_stored_study_asks_with_its_case_count_and_removes_it_from_the_file(qtbot, saved, messages):
+    from core.project.results_store import list_studies
+    name = store(saved, synthetic_delay_map(30))
+    window, page = open_page(qtbot, saved)
+    assert page.current == name and page.delete_button.text() == "Delete study"
+    page.running = name                                           # while it runs: refused
+    page.delete_current()
+    assert messages.kinds() == ["information"] and list_studies(saved) == (name,)
+    page.running = ""
+    page.delete_button.click()                                    # the user cancels: nothing changes
+    kind, title, text = messages.calls[-1]
+    assert (kind, title) == ("warning", "Delete study") and "Its 30 stored cases will be lost" in text
+    assert list_studies(saved) == (name,)
+    messages.answer = QMessageBox.StandardButton.Yes
+    page.delete_button.click()
+    assert list_studies(saved) == () and page.study_list.count() == 0 and page.current == ""
+    qtbot.waitUntil(lambda: not page.loader.busy, timeout=20000)
+    assert page.states == {} and not window.model.modified        # the project itself did not change
+    assert load_project(saved).vehicle.name == build_example_project().vehicle.name
+
+
+def test_a_draft_named_like_a_stored_study_is_renamed_when_the_file_opens(qtbot, saved):
+    # the command line stored a study under the name of a draft the file holds: both stay, told apart
+    name = store(saved, synthetic_delay_map(5))
+    project = load_project(saved)
+    draft = StudySetup(name=name, strategies=("sh",))
+    from core.studies.results import StudyDraft
+    save_project(dataclasses.replace(project, studies=dataclasses.replace(
+        project.studies, drafts=(StudyDraft(name, draft.to_json()),))), saved)
+    window, page = open_page(qtbot, saved)
+    assert page.drafts == {f"{name}-2": dataclasses.replace(draft, name=f"{name}-2")} and name in page.states
+    assert window.model.modified
     window.model.undo_stack.setClean()

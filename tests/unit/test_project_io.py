@@ -231,3 +231,59 @@ def test_a_delay_that_is_not_whole_controller_samples_is_refused_naming_it(tmp_p
         f["control/tau1"][()] = 0.0205     # 20.5 samples of the default 1 kHz controller
     with pytest.raises(ProjectFileError, match="control.*tau1 = 20.5 ms"):
         load_project(path)
+
+
+# ---------------------------------------------------------------------- the study page's drafts
+def _two_drafts():
+    from core.studies.results import StudyDraft
+    return (StudyDraft("delay-map", '{"kind": "delay-map", "tau1_stop": 0.1, "strategies": ["sh", "sh-add"]}'),
+            StudyDraft("sweep τ", '{"kind": "speed-sweep", "control": null, "name": "sweep τ"}'))
+
+
+def test_study_drafts_round_trip_in_their_order(tmp_path):
+    path = tmp_path / "p.h5"
+    project = new_project()
+    studies = dataclasses.replace(project.studies, drafts=_two_drafts())
+    save_project(dataclasses.replace(project, studies=studies), path)
+    back = load_project(path).studies.drafts
+    assert back == _two_drafts()               # names, JSON text (non-ASCII too) and order
+    with h5py.File(path, "r") as f:
+        assert f["studies/drafts"].attrs["kind"] == "sequence" and len(f["studies/drafts"]) == 2
+
+
+def test_a_file_saved_before_drafts_were_kept_opens_with_none(tmp_path):
+    """A schema 2 file without /studies/drafts (all files before drafts were saved) needs no migration."""
+    path = tmp_path / "p.h5"
+    project = new_project()
+    save_project(dataclasses.replace(project, studies=dataclasses.replace(project.studies, drafts=_two_drafts())),
+                 path)
+    with h5py.File(path, "a") as f:
+        del f["studies/drafts"]
+        assert f.attrs["schema_version"] == SCHEMA_VERSION == 2
+    assert load_project(path).studies.drafts == ()
+
+
+@pytest.mark.parametrize("definition, message", [
+    ("not json", r"studies/drafts/0000.*study draft d: definition is not JSON"),
+    ("[1, 2]", r"studies/drafts/0000.*must be a JSON object, got list"),
+])
+def test_a_damaged_draft_is_refused_naming_it(tmp_path, definition, message):
+    path = tmp_path / "p.h5"
+    from core.studies.results import StudyDraft
+    project = new_project()
+    save_project(dataclasses.replace(project, studies=dataclasses.replace(
+        project.studies, drafts=(StudyDraft("d", "{}"),))), path)
+    with h5py.File(path, "a") as f:
+        del f["studies/drafts/0000/definition"]
+        f["studies/drafts/0000"].create_dataset("definition", data=definition, dtype=h5py.string_dtype())
+    with pytest.raises(ProjectFileError, match=message):
+        load_project(path)
+
+
+def test_draft_names_must_be_given_and_unique():
+    from core.errors import InputError
+    from core.studies.results import StudyDraft, StudyResults
+    with pytest.raises(InputError, match="name must not be empty"):
+        StudyDraft(" ", "{}")
+    with pytest.raises(InputError, match=r"names repeat \(a\)"):
+        StudyResults(drafts=(StudyDraft("a", "{}"), StudyDraft("a", '{"kind": "x"}')))

@@ -237,3 +237,69 @@ def test_a_planned_study_keeps_its_total_and_refuses_other_inputs(tmp_path):
     ResultsWriter(path, "old", DEFINITION, COLUMNS)
     assert read_study(path, "old").cases_total is None
     assert ResultsWriter(path, "old", DEFINITION, COLUMNS, planned=other).keys == frozenset()
+
+
+# ---------------------------------------------------------------------- deleting a study
+def _two_studies(tmp_path) -> Path:
+    """A project with study "sweep" of cases 0–2 and study "other" of cases 10–11, every writer closed."""
+    path = _project(tmp_path)
+    for study, numbers in (("sweep", range(3)), ("other", range(10, 12))):
+        with ResultsWriter(path, study, DEFINITION, COLUMNS) as writer:
+            for i in numbers:
+                writer.append(*_case(i)[:1], "ok", _case(i)[1])
+    return path
+
+
+def test_deleting_a_study_removes_its_group_and_keeps_everything_else(tmp_path):
+    from core.project.results_store import delete_study
+    path = _two_studies(tmp_path)
+    with h5py.File(path, "r") as f:
+        root = dict(f.attrs)
+    assert delete_study(path, "sweep") == 3                      # how many cases went with it
+    assert list_studies(path) == ("other",)
+    assert _assert_cases_are_whole(read_study(path, "other")) == [10, 11]
+    assert read_study(path, "other").units == {"W_lateral": "1", "speed": "m/s"}
+    assert load_project(path).layout == new_project().layout    # the project's sections untouched
+    with h5py.File(path, "r") as f:
+        assert dict(f.attrs).keys() == root.keys() and f.attrs["created"] == root["created"]
+    assert [p.name for p in tmp_path.iterdir()] == ["p.h5"]     # no temporary file left
+    # the other study takes appends as before; the last study gone, the results area goes too
+    ResultsWriter(path, "other", DEFINITION, COLUMNS).append(*_case(12)[:1], "ok", _case(12)[1])
+    assert _assert_cases_are_whole(read_study(path, "other")) == [10, 11, 12]
+    assert delete_study(path, "other") == 3
+    assert list_studies(path) == ()
+    with h5py.File(path, "r") as f:
+        assert "results" not in f
+
+
+def test_a_running_study_or_an_unknown_one_is_not_deleted(tmp_path):
+    from core.project.results_store import delete_study, is_being_written
+    path = _two_studies(tmp_path)
+    before = path.read_bytes()
+    writer = ResultsWriter(path, "sweep", DEFINITION, COLUMNS)   # a study running in this process
+    assert is_being_written(path, "sweep") and not is_being_written(path, "other")
+    with pytest.raises(InputError, match="study sweep is running; stop it"):
+        delete_study(path, "sweep")
+    with pytest.raises(ProjectFileError, match="no study 'nothing'"):
+        delete_study(path, "nothing")
+    assert path.read_bytes() == before
+    assert delete_study(path, "other") == 2                      # another study may go meanwhile
+    writer.append(*_case(3)[:1], "ok", _case(3)[1])              # and the running one goes on
+    writer.close()
+    assert delete_study(path, "sweep") == 4
+
+
+def test_a_failed_delete_leaves_the_file_as_it_was(tmp_path, monkeypatch):
+    from core.project import results_store
+    path = _two_studies(tmp_path)
+    before = path.read_bytes()
+
+    def disk_full(_path, _study, target):
+        target.create_group("half-written")
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(results_store, "_copy_without_study", disk_full)
+    with pytest.raises(ProjectFileError, match="No space left on device"):
+        results_store.delete_study(path, "sweep")
+    assert path.read_bytes() == before
+    assert [p.name for p in tmp_path.iterdir()] == ["p.h5"]

@@ -8,10 +8,17 @@ as they finish, so a study needs the project saved to a file first, and it runs 
 there (the page refuses to start while the project has unsaved changes, so that the stored cases always
 belong to the file's vehicle, track and controller). Saving later carries every stored case over
 (core.project.io.save_project under the lock an append holds), so a save during a study and the study
-never lose each other's data. A study that has not been started is a draft of this page: drafts are
-edited with undo (the page's Undo / Redo) and become part of the file when started; a started study
-keeps its definition (Duplicate makes an editable draft of it). Closing the window stops a running
-study after the cases in flight; Start on the same study resumes it (the stored cases are skipped).
+never lose each other's data. A study that has not been started is a draft: the drafts are part of the
+project (its ``studies`` section, core.studies.results.StudyDraft, each the JSON of its StudySetup), so
+making, editing, duplicating and deleting one is an edit of the project like any other: undoable (Edit ▸
+Undo, or the page's Undo / Redo), it makes the project modified, and it is saved with it and back when the
+project is opened. Starting a draft takes it out of the drafts and saves the project at once (its study
+runs on the file, which must hold the project as it is); its definition is then the stored study's, in the
+results area, and the undo history ends there, since undoing past the start would bring back a draft of a
+study that exists. A started study keeps its definition (Duplicate makes an editable draft of it); Delete
+study removes it and its cases from the file, after a confirmation saying how many cases go (not
+undoable; refused while it runs). Closing the window stops a running study after the cases in flight;
+Start on the same study resumes it (the stored cases are skipped).
 
 Staying responsive. On local cores the cases run in worker processes (core.studies.sweep's "processes"
 executor): a case's Python work (its model, track and indices) would otherwise share this process's
@@ -32,7 +39,6 @@ from pathlib import Path
 
 import numpy as np
 from PySide6.QtCore import QCoreApplication, QObject, Qt, Signal
-from PySide6.QtGui import QUndoCommand, QUndoStack
 from PySide6.QtWidgets import (
     QCheckBox, QComboBox, QFileDialog, QFormLayout, QGridLayout, QGroupBox, QHBoxLayout, QLabel, QLineEdit,
     QListWidget, QListWidgetItem, QMessageBox, QProgressBar, QPushButton, QScrollArea, QSpinBox, QSplitter,
@@ -51,7 +57,10 @@ from app.gui.widgets.surface3d import SurfaceView
 from core.control import REFERENCES, STRATEGIES
 from core.errors import InputError
 from core.paths import EXAMPLE_PROJECT
+from core.project import save_project
+from core.project import results_store
 from core.studies.batch import default_workers
+from core.studies.results import StudyDraft
 
 _ERROR_STYLE = "color: #c00000;"
 _NOTE_STYLE = "color: #505050;"
@@ -86,20 +95,6 @@ class _Relay(QObject):
     state = Signal(object)
 
 
-class _DraftsChange(QUndoCommand):
-    """An undoable change of the page's drafts (a dict name → StudySetup), with the study to show after."""
-
-    def __init__(self, page: "StudyPage", old: dict, new: dict, text: str, show_old: str, show_new: str):
-        super().__init__(text)
-        self._page, self._old, self._new, self._show_old, self._show_new = page, old, new, show_old, show_new
-
-    def redo(self):
-        self._page._set_drafts(self._new, self._show_new)
-
-    def undo(self):
-        self._page._set_drafts(self._old, self._show_old)
-
-
 class StudyPage(Page):
     """Studies ▸ Sweeps: the project's studies and their views."""
 
@@ -109,8 +104,16 @@ class StudyPage(Page):
 
     def __init__(self, model, parent: QWidget | None = None):
         super().__init__(model, parent)
-        self.undo_stack = QUndoStack(self)
+        self.undo_stack = model.undo_stack   # the drafts are the project's: one history with its other edits
         self.drafts: dict[str, StudySetup] = {}
+        """The project's drafts this page can show, by name (read from its ``studies`` section)."""
+        self.unreadable: dict[str, str] = {}
+        """The project's drafts this page cannot read (a newer SemiRail's, a damaged one): name → why. They are
+        listed and kept in the project as they are; only Delete changes them."""
+        self._shown_drafts: tuple[StudyDraft, ...] | None = None   # the section's drafts the page shows
+        self._starting: tuple[StudySetup, str] | None = None
+        """A draft started (and its file) until its study is seen in the file: if the start fails before
+        that, the draft goes back to the drafts."""
         self.states: dict[str, StudyState] = {}
         self.current = ""
         self.running = ""          # the study running ("" when none)
@@ -133,7 +136,10 @@ class StudyPage(Page):
         self.set_controls_and_plots(self._build_controls(), self._build_views())
         model.pathChanged.connect(lambda _path: self.reload())
         model.modifiedChanged.connect(lambda _modified: self._update_buttons())
+        model.sectionChanged.connect(self._on_section_changed_here)
         QCoreApplication.instance().aboutToQuit.connect(self.run_runner.cancel)
+        self._take_drafts(follow_changes=False)
+        self.current = next(iter(self.drafts or self.unreadable), "")
         self.reload()
 
     # ------------------------------------------------------------------ building
@@ -145,9 +151,15 @@ class StudyPage(Page):
         self.new_button = QPushButton("New", clicked=self.new_draft, toolTip="A new delay-map draft")
         self.duplicate_button = QPushButton("Duplicate", clicked=self.duplicate,
                                             toolTip="An editable draft with this study's definition")
-        self.delete_button = QPushButton("Delete draft", clicked=self.delete_draft)
-        self.undo_button = QPushButton("Undo", clicked=self.undo_stack.undo)
-        self.redo_button = QPushButton("Redo", clicked=self.undo_stack.redo)
+        self.delete_button = QPushButton("Delete draft", clicked=self.delete_current,
+                                         toolTip="Delete the draft shown (undoable), or the started study shown "
+                                                 "and its stored cases (after a confirmation; not undoable)")
+        self.undo_button = QPushButton("Undo", clicked=self.undo_stack.undo,
+                                       toolTip="Undo the project's last edit (as Edit ▸ Undo)",
+                                       enabled=self.undo_stack.canUndo())
+        self.redo_button = QPushButton("Redo", clicked=self.undo_stack.redo,
+                                       toolTip="Redo the project's edit undone last (as Edit ▸ Redo)",
+                                       enabled=self.undo_stack.canRedo())
         self.undo_stack.canUndoChanged.connect(self.undo_button.setEnabled)
         self.undo_stack.canRedoChanged.connect(self.redo_button.setEnabled)
         for k, button in enumerate((self.new_button, self.duplicate_button, self.delete_button, self.undo_button,
@@ -314,10 +326,11 @@ class StudyPage(Page):
 
     # ------------------------------------------------------------------ the project's studies
     def refresh(self) -> None:
-        """Another project: a running study stops (it resumes with Start), the drafts go, its studies load."""
+        """Another project (New / Open): a running study stops (it resumes with Start); its drafts show and
+        its studies load."""
         self.run_runner.cancel()
-        self.drafts.clear()
-        self.undo_stack.clear()
+        self._take_drafts(follow_changes=False)
+        self.current = next(iter(self.drafts or self.unreadable), "")
         self.reload()
 
     def reload(self) -> None:
@@ -339,12 +352,10 @@ class StudyPage(Page):
         self.states = {s.name: s for s in states}
         if running is not None:  # the running study's reports are newer than the file read
             self.states[running.name] = running
-        for name in list(self.drafts):
-            if name in self.states:  # a draft started meanwhile
-                self.drafts.pop(name)
-        if not self.current and (self.states or self.drafts):
-            self.current = next(iter(self.states or self.drafts))
+        if not self.current and self.states:
+            self.current = next(iter(self.states))
         self._fill_list()
+        self._rename_drafts_named_like_studies()
 
     def _on_load_failed(self, message: str) -> None:
         self.states = {}
@@ -361,6 +372,8 @@ class StudyPage(Page):
             self._list_item(label, name)
         for name in self.drafts:
             self._list_item(f"{name} — draft", name)
+        for name in self.unreadable:
+            self._list_item(f"{name} — draft (cannot be read)", name)
         self.study_list.blockSignals(False)
         for row in range(self.study_list.count()):
             if self.study_list.item(row).data(Qt.ItemDataRole.UserRole) == self.current:
@@ -378,26 +391,83 @@ class StudyPage(Page):
             self._set_picked(None)
             self._show_current()
 
-    # ------------------------------------------------------------------ drafts (undoable)
-    def _set_drafts(self, drafts: dict, show: str) -> None:
-        self.drafts = dict(drafts)
-        self.current = show if show in self.drafts or show in self.states else ""
-        self._fill_list()
+    # ------------------------------------------------------------------ drafts (the project's, undoable)
+    def _on_section_changed_here(self, name: str) -> None:
+        # the run page stores its results in the same section: only a change of the drafts matters here
+        if name == "studies" and self.model.section("studies").drafts is not self._shown_drafts:
+            self._take_drafts(follow_changes=True)
+            self._fill_list()
 
-    def _change_drafts(self, new: dict, text: str, show: str) -> None:
-        self.undo_stack.push(_DraftsChange(self, dict(self.drafts), new, text, self.current, show))
+    def _take_drafts(self, follow_changes: bool) -> None:
+        """Read the project's drafts into ``drafts`` and ``unreadable``. Following changes (an edit, an undo,
+        a redo), the study shown becomes the first draft that is new or changed, so the user sees what
+        the step did; a study shown that is gone gives way to the first one left."""
+        records = self.model.section("studies").drafts
+        before = {r.name: r.definition for r in self._shown_drafts or ()}
+        self._shown_drafts = records
+        self.drafts, self.unreadable = {}, {}
+        for record in records:
+            try:
+                setup = StudySetup.from_json(record.definition)
+            except InputError as exc:
+                self.unreadable[record.name] = str(exc)
+                continue
+            self.drafts[record.name] = setup if setup.name == record.name else dataclasses.replace(
+                setup, name=record.name)
+        changed = [r.name for r in records if before.get(r.name) != r.definition]
+        if follow_changes and changed:
+            self.current = changed[0]
+        elif follow_changes and self.current not in self.drafts and self.current not in self.unreadable \
+                and self.current not in self.states:
+            self.current = next(iter(self.states or self.drafts or self.unreadable), "")
 
-    def _free_name(self, base: str) -> str:
-        taken = set(self.drafts) | set(self.states)
+    def _change_drafts(self, new: dict, text: str) -> None:
+        """Make ``new`` (name → StudySetup, in order) the project's readable drafts as one undoable edit
+        called ``text``; the drafts this page cannot read stay as they are (after them)."""
+        kept = {r.name: r for r in self.model.section("studies").drafts}
+        records = [kept[name] if name in kept and self.drafts.get(name) == setup else StudyDraft(name, setup.to_json())
+                   for name, setup in new.items()]   # an unchanged draft keeps its record: its JSON as read
+        records += [r for r in kept.values() if r.name in self.unreadable and r.name not in new]
+        self._put_drafts(tuple(records), text)
+
+    def _put_drafts(self, records: tuple, text: str) -> None:
+        studies = self.model.section("studies")
+        if records != studies.drafts:
+            self.model.set_section("studies", dataclasses.replace(studies, drafts=records), text)
+
+    def _free_name(self, base: str, taken: set | None = None) -> str:
+        """``base``, or ``base-2``, ``base-3``… the first not in ``taken`` (default: every study and draft)."""
+        taken = set(self.drafts) | set(self.unreadable) | set(self.states) if taken is None else taken
         name, k = base, 2
         while name in taken:
             name, k = f"{base}-{k}", k + 1
         return name
 
+    def _rename_drafts_named_like_studies(self) -> None:
+        """A draft named like a stored study (one the command line started in a file saved with that draft)
+        gets a free name, as an edit of the project, so that neither hides the other."""
+        records = self.model.section("studies").drafts
+        clashing = [r.name for r in records if r.name in self.states]
+        if not clashing:
+            return
+        taken = {r.name for r in records} | set(self.states)
+        renamed = []
+        for record in records:
+            if record.name not in self.states:
+                renamed.append(record)
+                continue
+            name = self._free_name(record.name, taken)
+            taken.add(name)
+            setup = self.drafts.get(record.name)
+            renamed.append(StudyDraft(name, record.definition if setup is None
+                                      else dataclasses.replace(setup, name=name).to_json()))
+        self._put_drafts(tuple(renamed), f"Rename drafts named like started studies ({', '.join(clashing)})")
+        self.statusMessage.emit(f"Drafts renamed: a started study has the name of {', '.join(clashing)}")
+
     def new_draft(self) -> None:
         """A new draft: the paper's 300 km/h SH / SH-ADD delay map on the 21 × 21 grid."""
         setup = StudySetup(name=self._free_name("delay-map"))
-        self._change_drafts(self.drafts | {setup.name: setup}, "New study", setup.name)
+        self._change_drafts(self.drafts | {setup.name: setup}, "New study")
 
     def duplicate(self) -> None:
         """A draft with the definition of the study shown (its controller: the project's at start)."""
@@ -405,13 +475,49 @@ class StudyPage(Page):
         if setup is None:
             return
         copy = dataclasses.replace(setup, name=self._free_name(setup.name), control=None)
-        self._change_drafts(self.drafts | {copy.name: copy}, f"Duplicate {setup.name}", copy.name)
+        self._change_drafts(self.drafts | {copy.name: copy}, f"Duplicate {setup.name}")
+
+    def delete_current(self) -> None:
+        """Delete the draft shown, or the started study shown (delete_study)."""
+        if self.current in self.drafts or self.current in self.unreadable:
+            self.delete_draft()
+        elif self.current in self.states:
+            self.delete_study()
 
     def delete_draft(self) -> None:
-        """Delete the draft shown (a started study stays in the project file)."""
-        if self.current in self.drafts:
-            rest = {k: v for k, v in self.drafts.items() if k != self.current}
-            self._change_drafts(rest, f"Delete {self.current}", next(iter(self.states or rest), ""))
+        """Delete the draft shown (undoable; a started study stays in the project file)."""
+        if self.current in self.drafts or self.current in self.unreadable:
+            records = tuple(r for r in self.model.section("studies").drafts if r.name != self.current)
+            self._put_drafts(records, f"Delete {self.current}")
+
+    def delete_study(self) -> None:
+        """Delete the started study shown and its stored cases from the project file, once the user
+        confirms how many cases go. Not undoable (the cases are gone from the file); refused while it runs."""
+        name, path = self.current, self._project_file()
+        state = self.states.get(name)
+        if state is None or name in self.drafts or not path:
+            return
+        if name == self.running:
+            QMessageBox.information(self, "The study is running",
+                                    f"Study {name} is running: cancel it, then delete it.")
+            return
+        cases = f"{state.done} stored case{'' if state.done == 1 else 's'}"
+        answer = QMessageBox.warning(
+            self, "Delete study", f"Delete study {name} from {Path(path).name}? Its {cases} will be lost; "
+                                  f"this cannot be undone.",
+            QMessageBox.StandardButton.Yes | QMessageBox.StandardButton.Cancel, QMessageBox.StandardButton.Cancel)
+        if answer != QMessageBox.StandardButton.Yes:
+            return
+        try:
+            removed = results_store.delete_study(path, name)
+        except InputError as exc:
+            QMessageBox.warning(self, "Cannot delete the study", str(exc))
+            return
+        self.states.pop(name, None)
+        self.current = next(iter(self.states or self.drafts or self.unreadable), "")
+        self._fill_list()
+        self.loader.submit(read_studies, path=path)   # the file as it is now (a read in flight saw the study)
+        self.statusMessage.emit(f"Study {name} deleted with its {removed} stored case{'' if removed == 1 else 's'}")
 
     def current_setup(self) -> StudySetup | None:
         """The setup of the study shown (a draft's or a stored study's), None if none."""
@@ -422,7 +528,7 @@ class StudyPage(Page):
 
     def _replace_setup(self, new: StudySetup, text: str) -> None:
         if self.current in self.drafts and new != self.drafts[self.current]:
-            self._change_drafts(self.drafts | {self.current: new}, text, self.current)
+            self._change_drafts(self.drafts | {self.current: new}, text)
 
     def _edit(self, **changes) -> None:
         """Change fields of the draft shown; a refused change says why and changes nothing."""
@@ -442,13 +548,20 @@ class StudyPage(Page):
         setup = self.drafts.get(self.current)
         if setup is None or name == setup.name:
             return
-        if not name or name in self.drafts or name in self.states:
-            self.statusMessage.emit(f"study name {name!r}: {'taken' if name else 'empty'}; kept {setup.name}")
+        why = "empty" if not name else "taken" if name in self.drafts or name in self.unreadable or \
+            name in self.states else ""
+        if not why:
+            try:
+                results_store.check_study_key(name)   # the name is the study's group in the file once started
+            except InputError as exc:
+                why = str(exc)
+        if why:
+            self.statusMessage.emit(f"study name {name!r}: {why}; kept {setup.name}")
             self.name_edit.setText(setup.name)
             return
         renamed = {(name if k == setup.name else k): (dataclasses.replace(v, name=name) if k == setup.name else v)
                    for k, v in self.drafts.items()}
-        self._change_drafts(renamed, f"Rename study {setup.name} to {name}", name)
+        self._change_drafts(renamed, f"Rename study {setup.name} to {name}")
 
     def _on_strategies(self) -> None:
         chosen = tuple(s for s, box in self.strategy_boxes.items() if box.isChecked())
@@ -482,7 +595,11 @@ class StudyPage(Page):
                     continue  # not a number of the form
             self.parameter_edit.setEnabled(draft and setup.kind == "parameter-sweep")
         if draft:
-            note = "A draft: it becomes part of the project file when you start it."
+            note = ("A draft, saved with the project; starting it stores its definition with its cases in the "
+                    "project file.")
+        elif self.current in self.unreadable:
+            note = (f"This page cannot read draft {self.current} ({self.unreadable[self.current]}); it is kept "
+                    f"in the project as it is (Delete draft removes it).")
         elif state is not None:
             note = state.note or ("Started studies keep their definition: Duplicate makes an editable draft. "
                                   + (f"Its controller: {setup.control.strategy}, rate {setup.control.rate:g} Hz."
@@ -522,7 +639,10 @@ class StudyPage(Page):
         self.start_button.setEnabled(not busy and setup is not None)
         self.cancel_button.setEnabled(busy)
         self.duplicate_button.setEnabled(setup is not None)
-        self.delete_button.setEnabled(self.current in self.drafts)
+        draft = self.current in self.drafts or self.current in self.unreadable
+        self.delete_button.setText("Delete study" if not draft and state is not None else "Delete draft")
+        self.delete_button.setEnabled(draft or (state is not None and self.current != self.running
+                                                and bool(self._project_file())))
         self.report_button.setEnabled(state is not None and state.stored is not None and state.done > 0)
         path = self._project_file()
         if not path:
@@ -745,14 +865,12 @@ class StudyPage(Page):
                     f"Study {setup.name} was started on other inputs than the project has now (track, run or "
                     f"controller settings). Duplicate it to run it on the project as it is now."))
                 return
+        if self.current in self.drafts and not self._take_out_started_draft(setup, study, path):
+            return
         executor = ("processes" if self.executor_box.currentData() == "local"
                     else f"dask:{self.address_edit.text().strip()}")
         trained = project.damper.inverse.model if project.damper.inverse is not None else None
         self.running, self._running_path = setup.name, path
-        if self.current in self.drafts:  # it is in the file from now on: the draft's undo history ends here
-            self.drafts = {k: v for k, v in self.drafts.items() if k != self.current}
-            self.undo_stack.clear()
-            self.states[setup.name] = StudyState(setup.name, setup=dataclasses.replace(setup, control=study.control))
         self.current = setup.name
         self.run_runner.submit(run_study_job, study=study, path=path, vehicle=project.vehicle,
                                damper=project.damper.model, trained_inverse=trained, executor=executor,
@@ -760,6 +878,52 @@ class StudyPage(Page):
                                report=self._relay.state.emit)
         self.statusMessage.emit(f"Study {setup.name} started: {setup.case_count()} runs")
         self._fill_list()
+
+    def _take_out_started_draft(self, setup: StudySetup, study, path: str) -> bool:
+        """Before a draft's study starts: save the project without the draft (the file holds the project
+        as it is, which a start requires) and end the undo history; False, the draft kept, if that fails."""
+        try:
+            results_store.check_study_key(setup.name)
+        except InputError as exc:
+            QMessageBox.warning(self, "Cannot start the study", f"{exc}. Rename the draft first.")
+            return False
+        studies = self.model.section("studies")
+        studies = dataclasses.replace(studies, drafts=tuple(r for r in studies.drafts if r.name != setup.name))
+        try:
+            saved = save_project(dataclasses.replace(self.model.project, studies=studies), path)
+        except InputError as exc:
+            QMessageBox.warning(self, "Cannot start the study", f"{exc}\nThe draft is kept.")
+            return False
+        # shown as a study from here on, so that the draft leaving the list does not change the study shown
+        self.states[setup.name] = StudyState(setup.name, setup=dataclasses.replace(setup, control=study.control))
+        self._starting = (setup, path)
+        self.model.set_section("studies", studies, f"Start study {setup.name}")
+        self.model.mark_saved(saved, path)
+        self.undo_stack.clear()
+        return True
+
+    def _keep_unstarted_draft(self) -> None:
+        """After a study started from a draft stopped: if it never reached the file (it failed before its
+        first write), its draft goes back to the project's drafts, so that the definition is not lost."""
+        starting, self._starting = self._starting, None
+        if starting is None:
+            return
+        setup, path = starting
+        try:
+            if setup.name in results_store.list_studies(path):
+                return
+        except InputError:
+            pass   # the file cannot be read: the definition is only here, keep it
+        self.states.pop(setup.name, None)
+        if path != self.model.path:
+            QMessageBox.warning(self, "The study did not start", (
+                f"Study {setup.name} did not start and its project {path} is no longer open; its definition "
+                f"was: {setup.to_json()}"))
+            return
+        name = self._free_name(setup.name)
+        self._change_drafts(self.drafts | {name: dataclasses.replace(setup, name=name)},
+                            f"Keep draft {name} (its study did not start)")
+        self.statusMessage.emit(f"Study {name} did not start: it is a draft again (save the project to keep it)")
 
     def cancel(self) -> None:
         """Stop the running study after the cases in flight (they are stored; Start resumes)."""
@@ -770,6 +934,7 @@ class StudyPage(Page):
         if state.name != self.running:
             return
         if state.stored is not None:
+            self._starting = None   # the study is in the file
             self.states[state.name] = state
         elif state.name in self.states:
             self.states[state.name] = dataclasses.replace(self.states[state.name], progress=state.progress)
@@ -782,6 +947,7 @@ class StudyPage(Page):
     def _on_run_finished(self, state: StudyState, seconds: float) -> None:
         name = self.running
         self.running = ""
+        self._starting = None
         self.states[name] = state
         self.statusMessage.emit(f"Study {name}: {state.done} cases stored, {state.failed} failed "
                                 f"({format_duration(seconds)})")
@@ -791,6 +957,7 @@ class StudyPage(Page):
         name = self.running
         self.running = ""
         QMessageBox.warning(self, "The study stopped", message)
+        self._keep_unstarted_draft()
         self.reload()
         self.statusMessage.emit(f"Study {name} stopped: {message}")
 
@@ -798,6 +965,7 @@ class StudyPage(Page):
         name = self.running
         self.running = ""
         self.statusMessage.emit(f"Study {name} stopped; its finished cases are stored (Start resumes it)")
+        self._keep_unstarted_draft()
         self.reload()
 
     # ------------------------------------------------------------------ exports

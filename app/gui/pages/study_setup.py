@@ -7,7 +7,10 @@ duration and settling time, rigid rails or the flexible track, the reference. ``
 the core's ``Study`` the same way ``semirail study`` does (app.commands.study: the same grid values and
 base run, so either can resume a study the other began); ``from_definition`` reads a stored study's
 definition back into a setup. The controller is the project's (the Controller page) when the study is
-first started; a stored study keeps the one it was started with. No Qt here.
+first started; a stored study keeps the one it was started with. ``to_json`` / ``from_json`` are what a
+draft (a study not started) keeps in the project file (core.studies.results.StudyDraft): the form's
+fields themselves, not the engine's definition, which needs the project's inputs and a grid the engine
+accepts and would fix "the project's controller" of a draft to the one it had when saved. No Qt here.
 """
 
 from __future__ import annotations
@@ -15,6 +18,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import typing
 from dataclasses import dataclass
 
 from app.commands.study import grid_values, study_run
@@ -203,6 +207,34 @@ class StudySetup:
             fields |= _grid_fields("parameter", axes[others[0]], 1.0)
         return cls(**fields)
 
+    # ------------------------------------------------------------------ drafts in the project file
+    def to_json(self) -> str:
+        """This setup as JSON text: every field by name, the controller as its fields (null: the project's)."""
+        data = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+        data["strategies"] = list(self.strategies)
+        data["control"] = dataclasses.asdict(self.control) if self.control is not None else None
+        return json.dumps(data, sort_keys=True, ensure_ascii=False)
+
+    @classmethod
+    def from_json(cls, text: str) -> "StudySetup":
+        """The setup ``to_json`` wrote; a field left out takes its default (a draft saved before the field
+        existed). InputError naming the field for anything else: unknown fields (a newer SemiRail's),
+        values of the wrong type or outside their range."""
+        try:
+            data = json.loads(text)
+        except (TypeError, ValueError) as exc:
+            raise InputError(f"study draft: not JSON text ({exc})") from None
+        if not isinstance(data, dict):
+            raise InputError(f"study draft: a JSON object is needed, got {type(data).__name__}")
+        where = f"study draft {data.get('name', '')!s}".rstrip()
+        fields = _json_fields(cls, {k: v for k, v in data.items() if k != "control"}, where)
+        control = data.get("control")
+        if control is not None:
+            if not isinstance(control, dict):
+                raise InputError(f"{where}: control must be an object of controller fields or null")
+            fields["control"] = ControlSettings(**_json_fields(ControlSettings, control, f"{where}: control"))
+        return cls(**fields)
+
     def matches(self, study: sweep.Study, stored_definition: dict) -> bool:
         """Whether ``study`` (built from this setup) is the stored study of that definition (a resume
         appends to it; otherwise the project's inputs changed since it began)."""
@@ -219,6 +251,33 @@ def _grid_fields(name: str, values, scale: float) -> dict:
                                               for a, b in zip(regenerated, values)):
         raise InputError(f"the {name} values {values} are not an evenly spaced grid")
     return {f"{name}_start": values[0], f"{name}_stop": values[-1], f"{name}_step": step}
+
+
+def _json_fields(cls, data: dict, where: str) -> dict:
+    """The fields of ``cls`` (scalars and tuples of strings) that JSON ``data`` gives, type-checked against
+    the field's type (an int where a float goes is a float); InputError naming the first one wrong."""
+    hints = typing.get_type_hints(cls)
+    known = {f.name for f in dataclasses.fields(cls)}
+    unknown = sorted(set(data) - known)
+    if unknown:
+        raise InputError(f"{where}: unknown field{'s' if len(unknown) > 1 else ''} {', '.join(unknown)} "
+                         f"(written by a newer SemiRail?)")
+    fields = {}
+    for name, value in data.items():
+        hint = hints[name]
+        number = isinstance(value, (int, float)) and not isinstance(value, bool)
+        if hint is float and number:
+            fields[name] = float(value)
+        elif hint is int and number and float(value).is_integer():
+            fields[name] = int(value)
+        elif hint in (bool, str) and type(value) is hint:
+            fields[name] = value
+        elif typing.get_origin(hint) is tuple and isinstance(value, list) and all(isinstance(v, str) for v in value):
+            fields[name] = tuple(value)
+        else:
+            wanted = {float: "a number", int: "a whole number", bool: "true or false", str: "a string"}
+            raise InputError(f"{where}: {name} must be {wanted.get(hint, 'a list of strings')}, got {value!r}")
+    return fields
 
 
 def _default(name: str) -> float:
