@@ -35,7 +35,8 @@ PERMISSIBLE_TAU2 = (0.0, 0.01, 0.04)
 class DelayMap:
     """One strategy at one speed: R (m, n) mean W over seeds and its confidence half width (m, n),
     the reference's mean W_ref and half width, the grids tau1 (m,), tau2 (n,) [s], the number of
-    seeds, boundary segments (k, 4) [τ1a, τ2a, τ1b, τ2b] [s] of the mean and of the band's two edges,
+    seeds, boundary segments (k, 4) [τ1a, τ2a, τ1b, τ2b] [s] of the mean and of the band's two edges
+    (the CONFIDENCE interval of the paired difference R − W_ref, seed by seed: ``_one_map``),
     the same boundary of the mean as polylines (each (k, 2) [τ1, τ2] [s]), the effective area [s²] (of the mean, and of the band's edges: lower, upper), permissible delays
     [s] {"tau1_at_tau2=X": (value, at_least)}, and improvements {(τ1, τ2): fraction}."""
 
@@ -74,11 +75,14 @@ def delay_maps(stored: StoredStudy, point: int = 0, direction: str = "lateral") 
         code = STRATEGIES.index(strategy)
         for speed in axes["speed"]:
             at_speed = np.isclose(v["speed"], speed)
-            ref = w[at_speed & (v["strategy"] == reference) & (v["tau1"] == 0.0) & (v["tau2"] == 0.0)]
+            ref = np.full(len(axes["seed"]), np.nan)
             cube = np.full((len(axes["seed"]), tau1.size, tau2.size), np.nan)
             for s, seed in enumerate(axes["seed"]):
-                rows = np.flatnonzero(at_speed & (v["strategy"] == code) & (v["seed"] == seed))
-                for r in rows:
+                at_seed = at_speed & (v["seed"] == seed)
+                own = np.flatnonzero(at_seed & (v["strategy"] == reference) & (v["tau1"] == 0.0) & (v["tau2"] == 0.0))
+                if own.size:
+                    ref[s] = w[own[-1]]
+                for r in np.flatnonzero(at_seed & (v["strategy"] == code)):
                     i, j = np.flatnonzero(np.isclose(tau1, v["tau1"][r])), np.flatnonzero(np.isclose(tau2, v["tau2"][r]))
                     if i.size and j.size:
                         cube[s, i[0], j[0]] = w[r]
@@ -97,11 +101,22 @@ def _mean_and_half_width(samples: np.ndarray, axis: int = 0):
 
 
 def _one_map(strategy, speed, tau1, tau2, cube, ref, failed) -> DelayMap:
+    """cube (seeds, m, n): W of every case; ref (seeds,): the reference's W on each seed (NaN: not run).
+
+    The band is that of the paired difference: a case and its reference run on the same track, so the
+    track's own roughness, which moves both W alike, cancels in R − W_ref seed by seed; the interval of
+    the mean difference is what says whether the control beats the reference (the two W's own
+    intervals, taken as if independent, would be several times wider)."""
     R, hw = _mean_and_half_width(cube)
-    w_ref, w_hw = _mean_and_half_width(np.asarray(ref, dtype=float)) if ref.size else (math.nan, math.nan)
+    known = ~np.isnan(ref)
+    w_ref, w_hw = _mean_and_half_width(ref[known]) if known.any() else (math.nan, math.nan)
     w_ref, w_hw = float(w_ref), float(w_hw)
     D = R - w_ref
-    edges = (R - hw - (w_ref + w_hw), R + hw - (w_ref - w_hw))  # optimistic and pessimistic differences
+    if known.all():
+        d_mean, d_hw = _mean_and_half_width(cube - ref[:, None, None])
+        edges = (d_mean - d_hw, d_mean + d_hw)  # optimistic and pessimistic differences
+    else:  # a reference missing on some seed: nothing to pair, the unpaired (wider) band
+        edges = (R - hw - (w_ref + w_hw), R + hw - (w_ref - w_hw))
     permissible = {}
     for t2 in PERMISSIBLE_TAU2:
         if tau2[0] <= t2 <= tau2[-1]:

@@ -315,12 +315,19 @@ def run_study(study: Study, project_path, vehicle, *, damper=None, trained_inver
     from core.studies.batch import default_workers
 
     cases = case_inputs(study, vehicle, damper, trained_inverse)
-    writer = ResultsWriter(project_path, study.name, study.definition(), COLUMNS, planned=[c.key for c in cases])
+    planned = [c.key for c in cases]
+    with ResultsWriter(project_path, study.name, study.definition(), COLUMNS, planned=planned) as writer:
+        # closed on return: the study no longer counts as running (results_store.delete_study)
+        table = build_contact_table(vehicle.wheel_rail)
+        return _run_pending(cases, writer, table, executor, workers or default_workers(), progress, cancel)
+
+
+def _run_pending(cases, writer, table, executor, workers, progress, cancel) -> dict:
+    """run_study's cases that ``writer`` does not hold yet, each appended as it finishes."""
     pending = [c for c in cases if c.key not in writer.keys]
     skipped = len(cases) - len(pending)
     start = time.perf_counter()
     counts = {"done": 0, "failed": 0}
-    table = build_contact_table(vehicle.wheel_rail)
 
     def finished(case, status, row):
         writer.append(case.key, status, row)
@@ -332,7 +339,7 @@ def run_study(study: Study, project_path, vehicle, *, damper=None, trained_inver
             progress(Progress(counts["done"], counts["failed"], len(cases), skipped,
                               elapsed / counts["done"] * left if counts["done"] else math.nan))
 
-    cancelled = _execute(pending, table, executor, workers or default_workers(), finished, cancel)
+    cancelled = _execute(pending, table, executor, workers, finished, cancel)
     return {"total": len(cases), "run": counts["done"], "skipped": skipped, "failed": counts["failed"],
             "cancelled": cancelled, "wall_s": time.perf_counter() - start}
 

@@ -99,3 +99,44 @@ def test_a_synthetic_delay_map_gives_its_permissible_delays_and_improvements():
     assert m.area == pytest.approx(0.01, rel=2e-3)
     assert m.improvement[(0.0, 0.0)] == pytest.approx(0.2)
     assert m.improvement[(0.02, 0.01)] == pytest.approx(0.15)
+
+
+def _seeded_map(w_of_seed, ref_of_seed, seeds=(1, 2, 3, 4)):
+    """A stored SH-ADD delay map over T × T on several seeds: W(seed, τ1, τ2) and the reference's W(seed)."""
+    rows = []
+    for seed in seeds:
+        rows.append((STRATEGIES.index("passive"), seed, 0.0, 0.0, ref_of_seed(seed)))
+        rows += [(STRATEGIES.index("sh-add"), seed, t1, t2, w_of_seed(seed, t1, t2)) for t1 in T for t2 in T]
+    rows = np.array(rows)
+    n = rows.shape[0]
+    values = {"strategy": rows[:, 0], "speed": np.full(n, 300 / 3.6), "seed": rows[:, 1], "tau1": rows[:, 2],
+              "tau2": rows[:, 3], "W_lateral": np.repeat(rows[:, 4:5], 3, axis=1), "W_vertical": np.ones((n, 3))}
+    definition = {"name": "s", "kind": "delay-map", "reference": "passive",
+                  "axes": [{"name": "strategy", "values": ["sh-add"]}, {"name": "speed", "values": [300 / 3.6]},
+                           {"name": "seed", "values": list(seeds)}, {"name": "tau1", "values": T.tolist()},
+                           {"name": "tau2", "values": T.tolist()}]}
+    (m,) = delay_maps(StoredStudy(definition, tuple(str(i) for i in range(n)), ("ok",) * n, values))
+    return m
+
+
+def test_the_seed_band_is_that_of_the_paired_difference():
+    # each seed's track makes every W on it rougher by the same c_s (W and the reference alike: common
+    # random numbers), so the difference R − W_ref is the same on every seed: its band has no width and
+    # its edges are the mean's boundary, 2 τ1 + τ2 = 0.2 s (area 0.01 s²), though W itself spreads by
+    # ±0.3 between seeds (its own interval, R_half_width, is wide)
+    rough = {1: 0.0, 2: 0.3, 3: -0.2, 4: 0.25}
+    m = _seeded_map(lambda s, t1, t2: 2.0 * (0.8 + 2 * t1 + t2) + rough[s], lambda s: 2.0 + rough[s])
+    assert m.area == pytest.approx(0.01, rel=2e-3)
+    assert m.area_band == (pytest.approx(m.area, rel=1e-9), pytest.approx(m.area, rel=1e-9))
+    assert m.R_half_width.min() > 0.2 and m.W_ref_half_width > 0.2
+    # a difference that does vary from seed to seed, by ±d: D_s = 2 (2 τ1 + τ2 − 0.2) + d_s, so the band's
+    # edges, where D̄ ∓ h = 0 with h = t·sd(d)/√n (Student's t, 3 degrees of freedom), are the lines
+    # 2 τ1 + τ2 = c = 0.2 ± h/2; {2 τ1 + τ2 < c} within the grid is the triangle c²/4, less the corner
+    # with τ2 beyond 0.2 s, (c − 0.2)²/4, when c > 0.2
+    from scipy import stats
+    d = {1: 0.05, 2: -0.05, 3: 0.05, 4: -0.05}
+    m = _seeded_map(lambda s, t1, t2: 2.0 * (0.8 + 2 * t1 + t2) + rough[s] + d[s], lambda s: 2.0 + rough[s])
+    h = stats.t.ppf(0.975, 3) * np.std(list(d.values()), ddof=1) / 2.0
+    for area, c in zip(m.area_band, (0.2 + h / 2, 0.2 - h / 2)):
+        expected = (c * c - max(c - 0.2, 0.0) ** 2) / 4.0
+        assert area == pytest.approx(expected, rel=5e-3)
