@@ -126,6 +126,16 @@ def inverse_current(x, v, force, u_prev, net):
     return inverse_current_into(x, v, force, u_prev, net, np.empty(int(net[1])))
 
 
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _tanh(x):
+    """tanh(x) from one exp: 1 − 2/(e^{2|x|} + 1) with the sign of x (e^{2|x|} overflows to inf for
+    |x| > 355, giving ±1 exactly). Within a few ulp of math.tanh in absolute terms (2e-16 near 0, where
+    the relative error grows, which a network's activation does not feel), at about half its cost:
+    libm's tanh was a fifth of a controlled run's time loop (20 per call, four calls per sample)."""
+    magnitude = 1.0 - 2.0 / (math.exp(2.0 * abs(x)) + 1.0)
+    return magnitude if x >= 0.0 else -magnitude
+
+
 @njit(cache=True, nogil=True, error_model="numpy")
 def inverse_current_into(x, v, force, u_prev, net, hidden):
     """``inverse_current`` with the first layer's activations in the scratch array ``hidden`` (h1,): no
@@ -145,14 +155,14 @@ def inverse_current_into(x, v, force, u_prev, net, hidden):
     s3 = (u_prev - net[6]) / net[6 + n_in]
     for i in range(h1):
         row = w1 + i * n_in
-        hidden[i] = math.tanh(net[b1 + i] + net[row] * s0 + net[row + 1] * s1 + net[row + 2] * s2 + net[row + 3] * s3)
+        hidden[i] = _tanh(net[b1 + i] + net[row] * s0 + net[row + 1] * s1 + net[row + 2] * s2 + net[row + 3] * s3)
     out = net[w3 + h2]
     for j in range(h2):
         acc = net[b2 + j]
         row = w2 + j * h1
         for i in range(h1):
             acc += net[row + i] * hidden[i]
-        out += net[w3 + j] * math.tanh(acc)
+        out += net[w3 + j] * _tanh(acc)
     u = net[scale] + net[scale + 1] * out
     return min(max(u, net[scale + 2]), net[scale + 3])
 

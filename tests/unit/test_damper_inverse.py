@@ -40,6 +40,24 @@ def test_kernel_matches_numpy_forward_pass_and_clips():
     assert got.min() == 0.0 and got.max() == 2.5          # the output std makes it hit both limits
 
 
+def test_the_kernels_tanh_is_libms_to_a_few_ulp():
+    # second method: math.tanh (libm) on a dense grid across the whole range an activation meets, its
+    # extremes (where e^{2|x|} overflows) and zero; the error is absolute, a few units of the last place of 1
+    import math
+
+    from numba import njit
+
+    from core.damper.inverse import _tanh
+
+    kernel = njit(lambda x: _tanh(x))
+    xs = np.concatenate([np.linspace(-40.0, 40.0, 200001), [0.0, -0.0, 1e-300, -1e-300, 400.0, -400.0, 1e308]])
+    got = np.array([kernel(float(x)) for x in xs])
+    want = np.array([math.tanh(float(x)) for x in xs])
+    assert np.abs(got - want).max() <= 4 * np.finfo(float).eps
+    assert kernel(400.0) == 1.0 and kernel(-400.0) == -1.0 and kernel(0.0) == 0.0
+    assert math.isnan(kernel(math.nan))
+
+
 def test_bad_models_are_refused():
     with pytest.raises(InputError):
         InverseModel(layer_sizes=(3, 4, 16, 1), weights=(0.0,) * n_weights((3, 4, 16, 1)))
