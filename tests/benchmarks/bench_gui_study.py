@@ -51,6 +51,7 @@ def main() -> None:
     page._replace_setup(dataclasses.replace(page.current_setup(), name="paper-300", tau1_stop=args.stop * 1e-3,
                                             tau1_step=args.step * 1e-3, tau2_stop=args.stop * 1e-3,
                                             tau2_step=args.step * 1e-3), "bench grid")
+    assert window.save_to(path)   # a draft is part of the project: a study starts only on a saved one
     total = page.current_setup().case_count()
     meter = GapMeter()
     start = time.perf_counter()
