@@ -264,21 +264,33 @@ def check_study(b: Bundle, timings: dict) -> str:
     project = b.work / "study.h5"
     shutil.copyfile(b.folder / "_internal" / "projects" / "example.h5", project)
     common = ["--project", project, "--duration", "19", "--settling", "1", "--rails", "rigid", "--workers", "1"]
+    grid = ["--speeds", "250", "--strategies", "sh", "--tau1", "0,20", "--tau2", "0"]
     result, timings["study delay-map (3 cases)"] = b.run_json(
-        ["study", "delay-map", *common, "--name", "smoke", "--speeds", "250", "--strategies", "sh",
-         "--tau1", "0,20", "--tau2", "0"])
+        ["study", "delay-map", *common, *grid, "--name", "smoke"])
     # two delay cases and their passive reference
     check((result["total"], result["run"], result["failed"]) == (3, 3, 0), f"study delay-map: {result}")
-    shown, _s = b.run_json(["study", "show", "--project", project, "--name", "smoke"])
-    (entry,) = shown["maps"]
-    w_ref, improvement = entry["W_reference"], entry["improvement"]
+    shown, _s = b.run_json(["study", "summary", "--project", project, "--name", "smoke"])
+    (entry,) = shown["results"]
+    w_ref, improvement = entry["reference_W"], entry["improvement"]
+    check(shown["cases_total"] == shown["cases_done"] == 3, f"study summary: {shown['cases_done']} of "
+                                                             f"{shown['cases_total']} cases")
     check(finite(w_ref) and len(improvement) == 2 and all(finite(v) and -1 < v < 1 for v in improvement.values()),
-          f"study show: W_reference {w_ref}, improvements {improvement}")
+          f"study summary: reference_W {w_ref}, improvements {improvement}")
+    # the same study in a study file, on two worker processes of the bundle's own program (spawned: the
+    # frozen executable must start them as workers, not as a second application): the same W
+    result, timings["study on worker processes (3 cases)"] = b.run_json(
+        ["study", "delay-map", "--project", project, "--duration", "19", "--settling", "1", "--workers", "2",
+         "--processes", *grid, "--out", b.work / "processes.h5"])
+    check((result["total"], result["run"], result["failed"]) == (3, 3, 0), f"study --processes: {result}")
+    again, _s = b.run_json(["study", "summary", b.work / "processes.h5"])
+    check(again["results"][0]["R"] == entry["R"] and again["results"][0]["reference_W"] == w_ref,
+          f"study --processes: R {again['results'][0]['R']} against {entry['R']}")
     # the bundle has no Dask (semirail.spec): the Dask executor must refuse with a message, not crash
     _out, err, _s = b.run(["study", "seeds", *common, "--name", "dask", "--seeds", "3", "--scheduler", "local"],
                           expect=2)
     check("dask" in err.lower(), f"study --scheduler local: {err!r}")
-    return f"3 cases stored, W_ref {w_ref:.3f}; the Dask executor refuses with a message"
+    return (f"3 cases stored, W_ref {w_ref:.3f}, the same on two worker processes; the Dask executor refuses "
+            f"with a message")
 
 
 def check_ride_spread(b: Bundle, timings: dict) -> str:

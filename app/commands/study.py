@@ -395,7 +395,7 @@ def _map_summary(m) -> dict:
              "tau1_ms": _ms(m.tau1), "tau2_ms": _ms(m.tau2), "R": _rows(m.R),
              "improvement_at_zero": m.improvement.get((0.0, 0.0)),
              "improvement": {f"tau1={t1 * 1e3:g}ms,tau2={t2 * 1e3:g}ms": g for (t1, t2), g in m.improvement.items()},
-             "effective_area_ms2": m.area * 1e6, "effective_share": m.area / grid_area if grid_area > 0 else None,
+             "effective_area_ms2": m.area * 1e6, "effective_share": min(1.0, m.area / grid_area) if grid_area > 0 else None,
              "permissible_tau1_ms": {k: v * 1e3 for k, (v, _) in permissible.items()},
              "permissible_tau2_ms_at_tau1_0": tau2_value * 1e3,
              "permissible_at_least": {**{f"tau1_{k}": flag for k, (_, flag) in permissible.items()},
