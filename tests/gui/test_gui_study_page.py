@@ -366,3 +366,14 @@ def test_a_draft_named_like_a_stored_study_is_renamed_when_the_file_opens(qtbot,
     assert page.drafts == {f"{name}-2": dataclasses.replace(draft, name=f"{name}-2")} and name in page.states
     assert window.model.modified
     window.model.undo_stack.setClean()
+
+
+def test_a_new_draft_starts_on_the_projects_track_seed(qtbot, tmp_path):
+    # as `semirail study … --seeds N` does: N tracks from the project's seed on
+    project = build_example_project()
+    path = tmp_path / "seeded.h5"
+    save_project(dataclasses.replace(project, irregularity=dataclasses.replace(project.irregularity, seed=7)), path)
+    window, page = open_page(qtbot, path)
+    page.new_draft()
+    assert page.current_setup().seed_list() == (7,)
+    window.model.undo_stack.setClean()

@@ -465,8 +465,9 @@ class StudyPage(Page):
         self.statusMessage.emit(f"Drafts renamed: a started study has the name of {', '.join(clashing)}")
 
     def new_draft(self) -> None:
-        """A new draft: the paper's 300 km/h SH / SH-ADD delay map on the 21 × 21 grid."""
-        setup = StudySetup(name=self._free_name("delay-map"))
+        """A new draft: the paper's 300 km/h SH / SH-ADD delay map on the 21 × 21 grid, on the project's track
+        seed (as ``semirail study … --seeds N`` starts from it)."""
+        setup = StudySetup(name=self._free_name("delay-map"), first_seed=self.model.section("irregularity").seed)
         self._change_drafts(self.drafts | {setup.name: setup}, "New study")
 
     def duplicate(self) -> None:
