@@ -130,6 +130,26 @@ def test_log_log_pdf_labels_its_decades_and_no_label_is_page_sized(qtbot, tmp_pa
     check_curve_in_frame(pixels, BLUE, frame)
 
 
+def test_reference_lines_sit_at_their_value_on_log_axes(qtbot):
+    # pyqtgraph places items on a log axis at log10 of the value: a line at Ω = 0.1 rad/m lies at −1 in
+    # the view, as the curve's point at 0.1 does; a line at a value ≤ 0 cannot be shown and is hidden
+    p = PlotPanel("PSD")
+    qtbot.addWidget(p)
+    p.set_axes(("Wavenumber Ω", "rad/m"), ("PSD", "m²/(rad/m)"), log=(True, True))
+    p.add_line("analytic", [0.01, 0.1, 1.0], [1e-5, 1e-6, 1e-8])
+    vertical = p.add_ref_line("cut-off", 0.1)
+    horizontal = p.add_ref_line("floor", 1e-7, vertical=False)
+    lines = [drawn for _, drawn in p._rows[0].items[1:]]
+    assert lines[0].value() == pytest.approx(-1.0) and lines[1].value() == pytest.approx(-7.0)
+    p.move_ref_line(vertical, 1.0)
+    assert lines[0].value() == pytest.approx(0.0) and lines[0].isVisible()
+    p.move_ref_line(horizontal, 0.0)
+    assert not lines[1].isVisible()
+    p.set_axes(("t", "s"), ("y", "m"))           # linear axes: at the value itself
+    p.add_ref_line("t0", 0.5)
+    assert p._rows[0].items[-1][1].value() == pytest.approx(0.5)
+
+
 def test_stacked_rows_share_the_time_axis_and_keep_their_units(qtbot, tmp_path):
     p = PlotPanel("Time histories")
     qtbot.addWidget(p)

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import math
 from pathlib import Path
 
 import numpy as np
@@ -62,6 +63,29 @@ def export_style() -> ExportStyle:
 def set_export_style(style: ExportStyle) -> None:
     """Keep ``style`` for the next exports (also after a restart)."""
     QSettings().setValue(_STYLE_KEY, dataclasses.asdict(style))
+
+
+def _outline_path(item: Polygon) -> QPainterPath:
+    """The polygon's outline and its holes' as one path, filled odd-even: a hole's outline cuts it out."""
+    path = QPainterPath()
+    for xs, ys in ((item.x, item.y), *item.holes):
+        path.moveTo(xs[0], ys[0])
+        for px, py in zip(xs[1:], ys[1:]):
+            path.lineTo(px, py)
+        path.closeSubpath()
+    return path
+
+
+def _image_of(item: HeatMap) -> np.ndarray:
+    """The heat map's values as pyqtgraph's image (x along the first axis), NaN where not finite."""
+    return np.ma.filled(np.ma.masked_invalid(item.values.T), np.nan)
+
+
+def _cells_rect(item: HeatMap) -> tuple[float, float, float, float]:
+    """(left, bottom, width, height) of the cells centred on the heat map's grid points."""
+    dx = (item.x[-1] - item.x[0]) / max(item.x.size - 1, 1)
+    dy = (item.y[-1] - item.y[0]) / max(item.y.size - 1, 1)
+    return item.x[0] - dx / 2, item.y[0] - dy / 2, dx * item.x.size, dy * item.y.size
 
 
 class _Row:
@@ -270,6 +294,54 @@ class PlotPanel(QWidget):
             row.items = []
         self._show_placeholder()
 
+    def has_axes(self, x: tuple[str, str], y: tuple[str, str]) -> bool:
+        """Whether the panel shows one row of linear axes labelled with these (name, unit) pairs (so that
+        ``set_axes(x, y)`` would change nothing but remove the items)."""
+        return (len(self._rows) == 1 and self._x == Axis(*x) and self._rows[0].y == Axis(*y)
+                and bool(self.plot_item.getAxis("left").labelText))
+
+    def set_items(self, items: list[Item], row: int = 0) -> None:
+        """Make ``items`` the items of row ``row``, in order. Each that differs from the one shown at its
+        place only in its data and name is drawn by the same pyqtgraph item, given the new data (a view
+        redrawn as data come in lays out no new items); from the first that differs in kind or style on,
+        the items are made anew."""
+        target = self._rows[row]
+        kept = 0
+        while kept < min(len(items), len(target.items)) and self._update(target, kept, items[kept]):
+            kept += 1
+        for _item, drawn in target.items[kept:]:
+            target.plot_item.removeItem(drawn)
+            target.plot_item.legend.removeItem(drawn)
+        del target.items[kept:]
+        for item in items[kept:]:
+            self._add(row, item)
+        self._show_placeholder()
+
+    def _update(self, row: _Row, index: int, item: Item) -> bool:
+        """Give the pyqtgraph item at ``index`` of ``row`` the data of ``item`` if the two differ in data and
+        name only; False (nothing changed) otherwise."""
+        old, drawn = row.items[index]
+        data = {Line: ("name", "x", "y"), HeatMap: ("name", "x", "y", "values", "label"),
+                Polygon: ("name", "x", "y", "holes")}.get(type(item))
+        if data is None or type(old) is not type(item) or bool(old.name) != bool(item.name):
+            return False
+        if any(getattr(item, f.name) != getattr(old, f.name) for f in dataclasses.fields(item) if f.name not in data):
+            return False   # another style: its pen, brush or colours
+        if isinstance(item, Line):
+            if (item.x.size <= ANTIALIAS_MAX_POINTS) != (old.x.size <= ANTIALIAS_MAX_POINTS):
+                return False
+            drawn.setData(*self._drawable(item.x, item.y, row))
+            label = row.plot_item.legend.getLabel(drawn) if item.legend and item.name else None
+            if label is not None and item.name != old.name:
+                label.setText(item.name)
+        elif isinstance(item, HeatMap):
+            drawn.setImage(_image_of(item), autoLevels=True)
+            drawn.setRect(*_cells_rect(item))
+        else:
+            drawn.setPath(_outline_path(item))
+        row.items[index] = (item, drawn)
+        return True
+
     def add_line(self, name: str, x, y, color: str | None = None, width: float = 1.5,
                  dashed: bool = False, marker: str | None = None, marker_size: float = 7.0,
                  connect: bool = True, legend: bool = True, row: int = 0) -> None:
@@ -316,8 +388,10 @@ class PlotPanel(QWidget):
         """Move the reference line ``handle`` (from ``add_ref_line``) to ``value``."""
         items = self._rows[row].items
         item, drawn = items[handle]
-        items[handle] = (dataclasses.replace(item, value=float(value)), drawn)
-        drawn.setValue(value)
+        item = dataclasses.replace(item, value=float(value))
+        items[handle] = (item, drawn)
+        drawn.setValue(self._line_position(item, self._rows[row]))
+        drawn.setVisible(self._line_drawable(item, self._rows[row]))
 
     def set_x_ticks(self, ticks: list[tuple[float, str]] | None) -> None:
         """Label the x axis at these (value, text) places; None for automatic ticks."""
@@ -370,13 +444,7 @@ class PlotPanel(QWidget):
             colour.setAlphaF(item.alpha)
             return pg.FillBetweenItem(lower, upper, brush=pg.mkBrush(colour))
         if isinstance(item, Polygon):
-            path = QPainterPath()   # filled odd-even: a hole's outline cuts it out
-            for xs, ys in ((item.x, item.y), *item.holes):
-                path.moveTo(xs[0], ys[0])
-                for px, py in zip(xs[1:], ys[1:]):
-                    path.lineTo(px, py)
-                path.closeSubpath()
-            shape = QGraphicsPathItem(path)
+            shape = QGraphicsPathItem(_outline_path(item))
             shape.setPen(pg.mkPen(item.edge, width=item.width))
             if item.fill is not None:
                 fill = pg.mkColor(item.fill)
@@ -384,14 +452,25 @@ class PlotPanel(QWidget):
                 shape.setBrush(pg.mkBrush(fill))
             return shape
         if isinstance(item, HeatMap):
-            image = pg.ImageItem(np.ma.filled(np.ma.masked_invalid(item.values.T), np.nan))
+            image = pg.ImageItem(_image_of(item))
             image.setColorMap(pg.colormap.get(item.colormap))
-            dx = (item.x[-1] - item.x[0]) / max(item.x.size - 1, 1)
-            dy = (item.y[-1] - item.y[0]) / max(item.y.size - 1, 1)
-            image.setRect(item.x[0] - dx / 2, item.y[0] - dy / 2, dx * item.x.size, dy * item.y.size)
+            image.setRect(*_cells_rect(item))
             return image
-        return pg.InfiniteLine(pos=item.value, angle=90 if item.vertical else 0,
+        line = pg.InfiniteLine(pos=self._line_position(item, row), angle=90 if item.vertical else 0,
                                pen=pg.mkPen(item.color, style=Qt.PenStyle.DotLine if item.dashed else style))
+        line.setVisible(self._line_drawable(item, row))
+        return line
+
+    def _line_position(self, item: "RefLine", row: _Row) -> float:
+        """Where a reference line lies in the view: pyqtgraph's log axes place items at log10 of the value."""
+        log = self._x.log if item.vertical else row.y.log
+        if not log:
+            return item.value
+        return math.log10(item.value) if item.value > 0.0 else 0.0
+
+    def _line_drawable(self, item: "RefLine", row: _Row) -> bool:
+        """A line at a value a log axis cannot show (≤ 0) is hidden, as a curve's point there is."""
+        return not (self._x.log if item.vertical else row.y.log) or item.value > 0.0
 
     def _drawable(self, x: np.ndarray, y: np.ndarray, row: _Row):
         """The points a log axis can draw (others become gaps), finite or not."""
