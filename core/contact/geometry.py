@@ -33,6 +33,11 @@ Frames and conventions
 - Curvatures (Hertz): A = cos(gamma - roll_side) / (2 r) in the rolling
   direction, B = (kappa_wheel - kappa_rail) / 2 laterally, with the signed
   profile curvatures of core.contact.profile; both in 1/m (Johnson's A, B).
+  A profile's curvature steps at a joint of its arcs. The gap has its minimum
+  where it is convex (B > 0), so a contact point that comes out with B <= 0
+  lies on a joint, on its conformal side by less than the search's and the
+  curvature's resolution: it takes the largest B within ``_JOINT_REACH`` on
+  either profile (the joint's other side), as the touching side has it.
 - Second point: another local minimum of the same side's gap function, at
   least ``_SECOND_SEPARATION`` away from the first and behind a rise of the gap;
   it is reported (gap, position, angle, radius) when its gap is below
@@ -58,6 +63,7 @@ _SECOND_SEPARATION = 2e-3   # [m] between the first and a second contact point
 _SECOND_WINDOW = 5e-4       # [m] half-width within which a second point is the lowest
 _SECOND_REPORT = 5e-3       # [m] second points with a larger gap are not reported
 _ROLL_TOLERANCE = 1e-12     # [m] left-right gap difference accepted
+_JOINT_REACH = 1e-4         # [m] how far from a contact point on a joint its touching side is sought
 
 SIDE_COLUMNS = ("y", "z", "s_wheel", "s_rail", "r", "gamma", "A", "B", "a", "b",
                 "hertz_k", "gap2", "y2", "z2", "s_wheel2", "r2", "gamma2", "two_point")
@@ -354,6 +360,13 @@ def build_contact_table(setup: ContactSetup, *, wheel: Profile | None = None,
     return ContactTable(setup=setup, data=data, rolling_circle_half=pair.b)
 
 
+def _most_within_reach(values: np.ndarray, step: float) -> np.ndarray:
+    """The largest of ``values`` (on a grid of ``step``) within ``_JOINT_REACH`` of each sample."""
+    half = int(round(_JOINT_REACH / step))
+    padded = np.pad(values, half, mode="edge")
+    return np.lib.stride_tricks.sliding_window_view(padded, 2 * half + 1).max(axis=1)
+
+
 def _fill_side(data, setup: ContactSetup, pair: PlacedPair, ys, raw, side: int, sign: float):
     """The per-side columns of one side from the kernel's indices (sign +1 left, -1 right)."""
     name = "left" if side == 0 else "right"
@@ -375,6 +388,13 @@ def _fill_side(data, setup: ContactSetup, pair: PlacedPair, ys, raw, side: int, 
     kappa_r = np.interp(k, np.arange(u_grid.size), pair.rail_curvature)
     a_curv = np.cos(gamma - roll_side) / (2.0 * r)
     b_curv = 0.5 * (kappa_w - kappa_r)
+    on_joint = ~(b_curv > 0.0)
+    if np.any(on_joint):
+        wheel_most = _most_within_reach(pair.wheel.curvature, pair.wheel.step)
+        rail_least = -_most_within_reach(-pair.rail_curvature, pair.step)
+        touching = 0.5 * (np.interp(s_w, pair.wheel.y, wheel_most)
+                          - np.interp(k, np.arange(u_grid.size), rail_least))
+        b_curv = np.where(on_joint, touching, b_curv)
     data[:, col["A"]] = a_curv
     data[:, col["B"]] = b_curv
     a, b, delta = hertz_contact(a_curv, b_curv, setup.reference_load, setup.young_modulus,

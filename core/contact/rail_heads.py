@@ -81,4 +81,6 @@ def head_points(name: str) -> tuple[np.ndarray, np.ndarray]:
 def rail_head(name: str, *, step: float = GRID_STEP) -> Profile:
     """The built-in head ``name`` ("CHN60" or "60E1") as a resampled rail Profile."""
     y, z = head_points(name)
-    return make_profile(name, "rail", y, z, source=f"built-in {name} head (arcs)", step=step)
+    # the points are computed from the arcs, exact to round-off: interpolated, not smoothed
+    return make_profile(name, "rail", y, z, source=f"built-in {name} head (arcs)", step=step,
+                        accuracy=0.0)

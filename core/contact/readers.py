@@ -31,7 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
-from core.contact.profile import GRID_STEP, Profile, make_profile
+from core.contact.profile import GRID_STEP, POINT_ACCURACY, Profile, make_profile
 from core.errors import InputError
 from core.tables import TableError, read_table, read_text
 
@@ -40,26 +40,27 @@ _UNITS = {"mm": 1e-3, "m": 1.0}
 
 def read_profile(path: str | os.PathLike, kind: str, *, unit: str | None = None,
                  flange_up: bool | None = None, name: str | None = None,
-                 step: float = GRID_STEP, smoothing: float = 0.0) -> Profile:
+                 step: float = GRID_STEP, accuracy: float = POINT_ACCURACY) -> Profile:
     """Read a profile file of either format (by suffix: .prw/.prr are SIMPACK).
 
     kind: "wheel" or "rail". The other arguments: see ``read_profile_table``.
     """
     suffix = Path(path).suffix.lower()
     if suffix in (".prw", ".prr"):
-        return read_simpack_profile(path, kind, name=name, step=step, smoothing=smoothing)
+        return read_simpack_profile(path, kind, name=name, step=step, accuracy=accuracy)
     return read_profile_table(path, kind, unit=unit, flange_up=flange_up, name=name,
-                              step=step, smoothing=smoothing)
+                              step=step, accuracy=accuracy)
 
 
 def read_profile_table(path: str | os.PathLike, kind: str, *, unit: str | None = None,
                        flange_up: bool | None = None, name: str | None = None,
-                       step: float = GRID_STEP, smoothing: float = 0.0) -> Profile:
+                       step: float = GRID_STEP, accuracy: float = POINT_ACCURACY) -> Profile:
     """Read a two-column y, z profile table (see the module docstring).
 
     unit: "mm", "m" or None (detect). flange_up: wheels only; True if z is the
     radius increase (flange up), False if z is already up, None to detect.
-    step, smoothing: as in core.contact.profile.make_profile [m].
+    step, accuracy: grid step and the points' rms accuracy, as in
+    core.contact.profile.make_profile [m].
     Raises InputError (TableError) naming the file, line and column.
     """
     table = read_table(path)
@@ -75,7 +76,7 @@ def read_profile_table(path: str | os.PathLike, kind: str, *, unit: str | None =
         if y[np.argmin(z)] > 0.0:
             y = -y
     return make_profile(name or Path(path).stem, kind, y, z, source=source, lines=lines,
-                        step=step, smoothing=smoothing)
+                        step=step, accuracy=accuracy)
 
 
 def _two_columns(table) -> tuple[np.ndarray, np.ndarray]:
@@ -117,12 +118,13 @@ _BLOCKS = ("header", "spline", "point")
 
 def read_simpack_profile(path: str | os.PathLike, kind: str | None = None, *,
                          name: str | None = None, step: float = GRID_STEP,
-                         smoothing: float = 0.0) -> Profile:
+                         accuracy: float = POINT_ACCURACY) -> Profile:
     """Read a SIMPACK .prw (wheel) or .prr (rail) profile text file.
 
     kind: "wheel", "rail", or None to take it from the header's ``type``; a
     file whose type contradicts ``kind`` is refused. See the module docstring
-    for what is applied. Raises InputError naming the file and line.
+    for what is applied. step, accuracy: as in core.contact.profile.make_profile [m].
+    Raises InputError naming the file and line.
     """
     source = str(path)
     text = read_text(path)      # UTF-8 (BOM or not), UTF-16 with a BOM, or Windows-1252
@@ -134,7 +136,7 @@ def read_simpack_profile(path: str | os.PathLike, kind: str | None = None, *,
     y, z, keep = _apply_simpack_settings(points, blocks["spline"], source)
     _check_order(y, point_lines[keep], source)
     return make_profile(name or Path(path).stem, file_kind, y, z, source=source,
-                        lines=point_lines[keep], step=step, smoothing=smoothing)
+                        lines=point_lines[keep], step=step, accuracy=accuracy)
 
 
 def _check_order(y: np.ndarray, lines: np.ndarray, source: str) -> None:

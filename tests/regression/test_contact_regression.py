@@ -62,6 +62,29 @@ def test_nominal_equivalent_conicity(wheel, rail, low, high):
     assert low < harmonic < high
 
 
+# The equivalent conicity (harmonic) of the two default pairs at 2, 3 and 4 mm before issue 13 changed
+# how a profile is represented (commit 7a8c060: the points interpolated linearly, slope and curvature
+# from a 1 mm cubic fit). The conicity follows the rolling radii, i.e. the heights, which the smoothing
+# spline keeps within 1 µm of the points, so the nominal value (3 mm) must stay within 0.5 %. Near
+# 2 mm LMA's contact crosses the joint of its 1:40 line and its hollow R450 arc on the R300 crown, a
+# nearly conformal pair whose contact moves 3 mm along the wheel per mm of y: there the conicity
+# moves by 1.8 % (0.026655 -> 0.027145; an interpolating spline through the same points gives 0.026556),
+# as much as the representation of the joint between the table's points decides; 3 % is allowed.
+CONICITY_BEFORE_ISSUE_13 = {
+    ("LMA", "CHN60"): (0.026655, 0.034701, 0.041840),
+    ("S1002", "UIC60"): (0.223472, 0.178480, 0.159431),
+}
+
+
+@pytest.mark.parametrize("pair", sorted(CONICITY_BEFORE_ISSUE_13))
+def test_the_conicity_of_the_default_pairs_is_what_it_was_before_issue_13(pair):
+    table = build_contact_table(ContactSetup(wheel=pair[0], rail=pair[1], table_range=0.010))
+    got = equivalent_conicity(table, np.array([2e-3, 3e-3, 4e-3]))
+    before = CONICITY_BEFORE_ISSUE_13[pair]
+    assert got[1] == pytest.approx(before[1], rel=0.005)
+    assert got[[0, 2]] == pytest.approx(np.array(before)[[0, 2]], rel=0.03)
+
+
 def test_s1002_conicity_on_the_benchmarks_own_uic60_rail():
     # Second rail: CONTACT's canted UIC60 of the Manchester benchmark (already 1:40, so placed
     # without inclination) instead of our 60E1 head built from its arcs. The heads agree to

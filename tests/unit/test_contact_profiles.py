@@ -8,8 +8,9 @@ import math
 import numpy as np
 import pytest
 
-from core.contact import rail_head, read_profile, read_profile_table, read_simpack_profile
+from core.contact import make_profile, rail_head, read_profile, read_profile_table, read_simpack_profile
 from core.contact.builtin import WHEELS
+from core.contact.profile import POINT_ACCURACY
 from core.contact.rail_heads import arc_chain, head_points
 from core.errors import InputError
 from core.paths import RESOURCES_DIR
@@ -188,3 +189,87 @@ def test_the_spike_check_skips_three_points_at_one_lateral_position_without_divi
         z[6] = 3 * SPIKE_HEIGHT
         with pytest.raises(InputError, match="line 7: spike"):
             _check_spikes(y, z, np.arange(y.size) + 1, "profile")
+
+
+def _crown_and_r80(y):
+    """Heights [m] of the CHN60 head's first two arcs (TB/T 2344): the R300 crown to |y| = 10 mm,
+    then the tangent R80 (its centre on the crown's radius through the joint)."""
+    r1, r2, joint = 0.3, 0.08, 0.01
+    sin_a = joint / r1
+    cy, cz = (r1 - r2) * sin_a, -r1 + (r1 - r2) * math.sqrt(1.0 - sin_a**2)
+    ay = np.abs(y)
+    return np.where(ay <= joint, np.sqrt(r1**2 - y**2) - r1, cz + np.sqrt(r2**2 - (ay - cy) ** 2))
+
+
+@pytest.mark.parametrize("noise, crown_tolerance, r80_tolerance, step_tolerance, overshoot", [
+    (0.0, 1e-5, 1e-5, 5e-5, 0.01),      # points computed from the arcs: interpolated
+    (1e-7, 0.01, 0.01, 5e-5, 0.1),      # noise like the LMA table's last digit (0.1 µm)
+    (2e-6, 0.2, 0.1, 5e-4, 0.25),       # a measurement with 2 µm noise, its accuracy stated
+])
+def test_an_arc_chains_curvature_is_its_radii_and_steps_at_the_joint(noise, crown_tolerance,
+                                                                     r80_tolerance, step_tolerance,
+                                                                     overshoot):
+    # Reference: the radii the points are drawn from (closed form). Points 0.34 mm apart as in the
+    # LMA table; the curvature window (3 mm) and the noise set what the points can tell: relative
+    # 1e-5 for exact points, 1 % at the LMA table's last digit, 20 % (crown) at 2 µm noise.
+    y = np.arange(-0.03, 0.03 + 1e-9, 0.34e-3)
+    z = _crown_and_r80(y) + np.random.default_rng(7).normal(0.0, noise, y.size) * (noise > 0)
+    p = make_profile("chain", "rail", y, z, accuracy=noise)
+    crown = np.abs(p.y) < 0.008
+    r80 = (np.abs(p.y) > 0.012) & (np.abs(p.y) < 0.028)
+    assert p.curvature[crown] == pytest.approx(-1 / 0.3, rel=crown_tolerance, abs=0.0)
+    assert p.curvature[r80] == pytest.approx(-1 / 0.08, rel=r80_tolerance, abs=0.0)
+    # The step is a step at the joint, not a ramp across the 3 mm window (a centred fit would put
+    # the half-way value 1.5 mm either side). Beside it the smoothing spline rounds the step over
+    # less than 0.5 mm, which may overshoot the crown's curvature by the last column's fraction.
+    for sign in (1.0, -1.0):
+        outward = np.argsort(sign * p.y)                     # from the crown outward on this side
+        u, kappa = sign * p.y[outward], p.curvature[outward]
+        side = (u > 0.005) & (u < 0.015)
+        half_way = u[side][np.argmax(kappa[side] < -0.5 * (1 / 0.3 + 1 / 0.08))]
+        assert half_way == pytest.approx(0.010, abs=step_tolerance)
+    joints = (np.abs(p.y) > 0.008) & (np.abs(p.y) < 0.012)
+    assert p.curvature[joints].max() < -1 / 0.3 * (1 - overshoot)
+    assert p.curvature[joints].min() > -1 / 0.08 * (1 + max(overshoot, r80_tolerance))
+
+
+@pytest.mark.parametrize("path, kind", [(LMA, "wheel"), (WHEELS["S1002"], "wheel"),
+                                        (PROFILES / "UIC60_rail_mbench_v3_canted.prr", "rail")])
+def test_the_profile_passes_within_its_accuracy_of_the_points(path, kind):
+    # The shipped files at the default accuracy (0.1 µm rms): every point within 1 µm of the profile
+    # (a hundredth of the 0.01 mm a profile measurement is good to), rms at most 0.1 µm (the
+    # smoothing spline's vertical rms is the accuracy by its definition). Distances normal to the
+    # profile: on a flank as steep as 1:40 rising (UIC60's gauge face) a vertical offset is no
+    # measure. Points past the grid's last node (less than a grid step) are left out.
+    p = read_profile(path, kind)
+    assert POINT_ACCURACY == 1e-7
+    pts = p.points[p.points[:, 0] <= p.y[-1]]
+    normal = (p.height(pts[:, 0]) - pts[:, 1]) / np.hypot(1.0, np.interp(pts[:, 0], p.y, p.slope))
+    assert np.abs(normal).max() < 1e-6
+    assert np.sqrt(np.mean(normal**2)) < 1.05 * POINT_ACCURACY
+
+
+def test_a_noisy_measurement_stays_within_a_hundredth_of_a_millimetre_of_its_points():
+    # 2 µm noise stated as the points' accuracy: rms distance 2 µm, every point within 0.01 mm
+    y = np.arange(-0.03, 0.03 + 1e-9, 0.34e-3)
+    z = _crown_and_r80(y) + np.random.default_rng(11).normal(0.0, 2e-6, y.size)
+    p = make_profile("measured", "rail", y, z, accuracy=2e-6)
+    inside = y <= p.y[-1]
+    normal = (p.height(y[inside]) - z[inside]) / np.hypot(1.0, np.interp(y[inside], p.y, p.slope))
+    assert np.abs(normal).max() < 1e-5
+    assert np.sqrt(np.mean(normal**2)) == pytest.approx(2e-6, rel=0.05)
+    with pytest.raises(InputError, match="accuracy"):
+        make_profile("measured", "rail", y, z, accuracy=-1e-6)
+
+
+def test_a_corner_keeps_its_turn_in_the_curvature():
+    # The LMA's 1:40/1:15 knee near y = 30 mm is a corner of its points (the slope turns from
+    # 0.0249 to 0.0642 between two points 0.34 mm apart): its curvature integrates to that turn
+    # (atan 1/15 - atan 1/40 = 0.0416 rad within the 1:40 and 1:15 stretches' ends) instead of
+    # being dropped for the straight stretches beside it
+    p = read_profile_table(LMA, "wheel")
+    knee = (p.y > 0.025) & (p.y < 0.035)
+    s = np.cumsum(np.hypot(1.0, p.slope[knee])) * p.step
+    turn = np.trapezoid(p.curvature[knee], s)
+    assert turn == pytest.approx(math.atan(1 / 15) - math.atan(1 / 40), rel=0.05)
+    assert np.abs(p.curvature[(p.y > 0.006) & (p.y < 0.027)]).max() < 0.03   # the 1:40 line itself

@@ -151,10 +151,14 @@ def test_a_decelerating_run_follows_the_prescribed_speed_and_keeps_rolling(car, 
 
 
 def _hunting(car, table, dt, integrator, output_rate=200.0):
-    """4 s of hard flange hunting: the car without yaw dampers at 300 km/h on perfect rigid track, its
-    wheelsets started 6 mm off centre in the bogie-yawed pattern, the default lift and climb limits."""
+    """4 s of hard flange hunting: the car without yaw dampers at 320 km/h on perfect rigid track, its
+    wheelsets started 6 mm off centre in the bogie-yawed pattern, the default lift and climb limits.
+    (At 300 km/h its cycle reached the flange wall, 9.35 mm, only on the contact table whose Hertz
+    semi-axis b rippled with the LMA table's points (issue 13: b up to 10.2 mm instead of 8.3 mm on the
+    tread's hollow arc); on the smooth table it turns at 9.2 mm in the flange root, 3.92 Hz instead of
+    4.16 Hz. At 320 km/h both tables take it onto the wall, 9.35–9.36 mm.)"""
     free = dataclasses.replace(car, elements=tuple(e for e in car.elements if "yaw" not in e.name))
-    settings = RunSettings(speed=300 / 3.6, duration=4.0, dt=dt, integrator=integrator, settling_time=1.0,
+    settings = RunSettings(speed=320 / 3.6, duration=4.0, dt=dt, integrator=integrator, settling_time=1.0,
                            irregular=False, initial_lateral=0.006, track_support=TrackSupport.rigid(),
                            output_rate=output_rate)
     return simulate(free, settings, table=table)
@@ -172,11 +176,12 @@ def _cycle(result):
 
 
 def test_steps_near_a_flange_wall_are_split_so_hard_flange_hunting_runs_at_any_base_step(car, table, monkeypatch):
-    # Without yaw dampers the car hunts flange to flange at 300 km/h: every wheelset reaches the
-    # LMA/CHN60 flange contact (9.35 mm), where the rigid contact solution jumps by 5 mm within one
-    # table step (core.sim.wheel_rail, SLOPE), and no wheel lifts (the default 2 mm limit holds).
-    # The cycle is a stable attractor, not chaotic: starts perturbed by 1e-9 relative reach the same
-    # rms to 1e-6 mm. Reference: RK4 at 0.1 ms, where no step is split.
+    # Without yaw dampers the car hunts flange to flange at 320 km/h: the wheelsets reach the
+    # LMA/CHN60 flange root, the first and third its wall (9.35 mm), where the rigid contact solution
+    # jumps by 5 mm within one table step (core.sim.wheel_rail, SLOPE), and no wheel lifts (the
+    # default 2 mm limit holds). The cycle knocks on the wall, so it is not repeated to round-off:
+    # starts perturbed by 1e-9 relative reach an rms within 0.03 mm (0.4 %) of each other, a tenth
+    # of the 4 % compared below. Reference: RK4 at 0.1 ms, where no step is split.
     fine = _hunting(car, table, 1e-4, "rk4")
     assert fine.status == "ok" and fine.steps == 40000  # no step split at 0.1 ms
     assert np.abs(fine.q[fine.t > 2.0, fine.dof_names.index("wheelset_1.y")]).max() > 9.3e-3  # on the flange
@@ -187,7 +192,7 @@ def test_steps_near_a_flange_wall_are_split_so_hard_flange_hunting_runs_at_any_b
         assert coarse.status == "ok", (dt, integrator)
         assert coarse.steps > 4.0 / dt * 1.15  # splitting happened
         rms, frequency = _cycle(coarse)
-        # the base steps' own error: the rms falls by 2.3 % (RK4 1 ms) to 2.9 % (RK4 1.25 ms) of the
+        # the base steps' own error: the rms moves by 0.7 % (RK4 1 ms) to 1.0 % (RK4 1.25 ms) of the
         # reference's on the worst wheelset; 4 % bounds it, a cycle off the flange would be 30 % lower
         np.testing.assert_allclose(rms, fine_rms, rtol=0.04)
         assert frequency == pytest.approx(fine_frequency, rel=0.02)
