@@ -4,8 +4,9 @@ The example project is saved to a temporary file, a delay map (300 km/h, SH and 
 0..--stop ms in --step ms, 20 s on rigid rails) is started from the page, and a 10 ms QTimer on the GUI
 thread measures the event loop's largest gap (bench_gui_responsiveness.GapMeter) while the study runs,
 with the views redrawn as cases come in and the surface tab shown half-way. Prints the largest gap per
-phase, the cases and the wall time; with --screenshots DIR, writes the map and surface screenshots of
-the finished study there (the README's packaging/screenshot-study-*.png). Goal: < 100 ms.
+phase (the Start click's own time apart), the cases and the wall time; with --screenshots DIR, writes
+the map and surface screenshots of the finished study there (the README's
+packaging/screenshot-study-*.png). Goal: < 100 ms.
 
     QT_QPA_PLATFORM=xcb LIBGL_ALWAYS_SOFTWARE=1 xvfb-run -a -s "-screen 0 1600x1000x24" \\
         .venv/bin/python tests/benchmarks/bench_gui_study.py [--stop 40 --step 10] [--screenshots packaging]
@@ -48,7 +49,10 @@ def main() -> None:
     page = window.page("Sweeps")
     wait(app, 10.0, lambda: not page.loader.busy)
     page.new_draft()
-    page._replace_setup(dataclasses.replace(page.current_setup(), name="paper-300", tau1_stop=args.stop * 1e-3,
+    page.name_edit.setText("paper-300")   # renamed as typed: a draft's name is its key in the project
+    page._rename()
+    assert page.current == "paper-300", page.current
+    page._replace_setup(dataclasses.replace(page.current_setup(), tau1_stop=args.stop * 1e-3,
                                             tau1_step=args.step * 1e-3, tau2_stop=args.stop * 1e-3,
                                             tau2_step=args.step * 1e-3), "bench grid")
     assert window.save_to(path)   # a draft is part of the project: a study starts only on a saved one
@@ -56,6 +60,8 @@ def main() -> None:
     meter = GapMeter()
     start = time.perf_counter()
     page.start()
+    start_click = (time.perf_counter() - start) * 1e3
+    meter.phase()   # the study runs from here: the click itself is reported on its own
     wait(app, 3600.0, lambda: page.states.get("paper-300") is not None and page.states["paper-300"].done >= total // 2
          or not page.run_runner.busy)
     first = meter.phase()
@@ -64,6 +70,7 @@ def main() -> None:
     second = meter.phase()
     wall = time.perf_counter() - start
     print(f"cases: {total}, wall {wall:.1f} s ({wall / total:.2f} s per case on {page.workers_box.value()} workers)")
+    print(f"the Start click itself (saves the project with the draft taken out): {start_click:.0f} ms")
     print(f"largest event-loop gap, first half (map tab): {first[0]:.0f} ms over {first[1]} ticks")
     print(f"largest event-loop gap, second half (surface tab): {second[0]:.0f} ms over {second[1]} ticks")
     if args.screenshots is not None:

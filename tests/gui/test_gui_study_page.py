@@ -377,3 +377,64 @@ def test_a_new_draft_starts_on_the_projects_track_seed(qtbot, tmp_path):
     page.new_draft()
     assert page.current_setup().seed_list() == (7,)
     window.model.undo_stack.setClean()
+
+
+def report(page, stored):
+    """Hand the page a running study's report of ``stored`` (as the worker's would come)."""
+    maps = delay_maps(stored)
+    page._relay.state.emit(StudyState(stored.definition["name"], stored, maps,
+                                      [region_outlines(m.tau1, m.tau2, m.R - m.W_ref) for m in maps],
+                                      progress=sweep.Progress(len(stored.keys), 0, 122, 0, 1.0)))
+
+
+def surface_pixels(page) -> np.ndarray:
+    image = page.surface.render_image(400, 300).convertToFormat(QImage.Format.Format_RGB32)
+    return np.frombuffer(image.constBits(), dtype=np.uint8).reshape(300, 400, 4)[:, :, :3].copy()
+
+
+def test_a_fill_in_redraws_the_surface_with_the_same_gl_items(qtbot, saved):
+    # a running study's surface, redrawn with more cases, gives its kept GL items the new data (making
+    # them anew costs a redraw most under software GL): the picture is the fuller surface
+    window, page = open_page(qtbot, saved)
+    name = synthetic_delay_map().definition["name"]
+    page.running = page.current = name
+    page.tabs.setCurrentIndex(1)
+    report(page, synthetic_delay_map(40))
+    qtbot.waitUntil(lambda: page.surface.has_data)
+    qtbot.wait(100)
+    items, in_view = page.surface.gl_items, list(page.surface.items)
+    before = surface_pixels(page)
+    x, y = page.surface.screen_points()[10, 10]
+    assert page.surface.pick(x, y) == (10, 10)               # a cell not run yet is still a grid point
+    report(page, synthetic_delay_map())
+    qtbot.waitUntil(lambda: np.isfinite(page.surface._grid[2]).all())
+    qtbot.wait(100)
+    after = surface_pixels(page)
+    assert all(a is b for a, b in zip(page.surface.gl_items, items)) and list(page.surface.items) == in_view
+    drawn_before, drawn_after = (np.any(p < 235, axis=2).mean() for p in (before, after))
+    assert drawn_after > drawn_before > 0.05                 # not blank, and more of the surface drawn
+    assert np.abs(after.astype(int) - before).max(axis=2).astype(bool).mean() > 0.02
+    assert "R of SH 300 km/h, reference W = 2.325" in page.surface.label_texts
+    page.surface.clear_surface()                             # nothing shown, nothing to pick or export
+    assert not page.surface.has_data and page.surface.pick(x, y) is None
+    page.running = ""
+
+
+def test_a_fill_in_redraws_the_map_with_the_same_plot_items(qtbot, saved):
+    window, page = open_page(qtbot, saved)
+    name = synthetic_delay_map().definition["name"]
+    page.running = page.current = name
+    report(page, synthetic_delay_map(80))
+    qtbot.waitUntil(lambda: page.table.rowCount() == 1)
+    drawn = [d for _item, d in page.map_panel._rows[0].items]
+    report(page, synthetic_delay_map())
+    heat_values = lambda: next(i for i in page.map_panel.items() if isinstance(i, HeatMap)).values  # noqa: E731
+    qtbot.waitUntil(lambda: not np.isnan(heat_values()).any())
+    assert [d for _item, d in page.map_panel._rows[0].items] == drawn   # the same pyqtgraph items
+    (m,) = page.states[name].maps
+    heat = drawn[0]
+    assert np.array_equal(heat.image, m.R, equal_nan=True)               # the image shows the new R
+    boundary = next(d for item, d in page.map_panel._rows[0].items if "area" in item.name)
+    label = page.map_panel.plot_item.legend.getLabel(boundary)
+    assert label.text == f"SH 300 km/h: area {m.area * 1e6:.0f} ms²"
+    page.running = ""

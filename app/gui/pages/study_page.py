@@ -23,7 +23,10 @@ Start on the same study resumes it (the stored cases are skipped).
 Staying responsive. On local cores the cases run in worker processes (core.studies.sweep's "processes"
 executor): a case's Python work (its model, track and indices) would otherwise share this process's
 interpreter lock with the GUI thread. A running study's views are redrawn at most every
-study_jobs.VIEW_INTERVAL_S, and only the tab in view; the others when their tab is shown.
+study_jobs.VIEW_INTERVAL_S, and only the tab in view; the others when their tab is shown. A redraw
+gives the items already drawn the new data (the map's plot items, the surface's GL items) instead of
+making them anew, and the surface's first picture is drawn off screen when the page is first shown
+(tests/benchmarks/bench_gui_study.py measures the largest pause while a study runs).
 
 Reading a case. A click on a grid point of the map or the surface (hovering, on the map) shows its τ1,
 τ2, W and the improvement; *Open as run* runs that case (its strategy, speed, delays and first seed) on
@@ -38,7 +41,7 @@ import math
 from pathlib import Path
 
 import numpy as np
-from PySide6.QtCore import QCoreApplication, QObject, Qt, Signal
+from PySide6.QtCore import QCoreApplication, QObject, Qt, QTimer, Signal
 from PySide6.QtWidgets import (
     QCheckBox, QComboBox, QFileDialog, QFormLayout, QGridLayout, QGroupBox, QHBoxLayout, QLabel, QLineEdit,
     QListWidget, QListWidgetItem, QMessageBox, QProgressBar, QPushButton, QScrollArea, QSpinBox, QSplitter,
@@ -141,6 +144,11 @@ class StudyPage(Page):
         self._take_drafts(follow_changes=False)
         self.current = next(iter(self.drafts or self.unreadable), "")
         self.reload()
+
+    def showEvent(self, event):
+        super().showEvent(event)
+        # the surface's first picture compiles GL shaders: drawn off screen now, not during a study
+        QTimer.singleShot(0, self.surface, self.surface.warm_up)
 
     # ------------------------------------------------------------------ building
     def _build_controls(self) -> QWidget:
@@ -660,21 +668,28 @@ class StudyPage(Page):
                                     f"stopped resumes with Start.")
             self.file_label.setStyleSheet(_NOTE_STYLE)
 
+    def _set_progress_value(self, value: int) -> None:
+        """QProgressBar.setValue repaints at once, which with the 3-D surface in view composes the whole
+        window through GL each time: with updates off it is painted with the rest of the turn's changes."""
+        self.progress_bar.setUpdatesEnabled(False)
+        self.progress_bar.setValue(value)
+        self.progress_bar.setUpdatesEnabled(True)
+
     def _show_progress(self, state: StudyState | None) -> None:
         setup = state.setup if state is not None else self.current_setup()
         if state is not None and state.progress is not None:
             p = state.progress
-            self.progress_bar.setValue(int(round(1000 * p.fraction)))
+            self._set_progress_value(int(round(1000 * p.fraction)))
             self.progress_label.setText(f"{p.done + p.skipped} of {p.total} cases ({p.skipped} stored before), "
                                         f"{p.failed} failed, ETA {format_duration(p.eta_s)}")
         elif state is not None and setup is not None:
             total = setup.case_count()
-            self.progress_bar.setValue(int(round(1000 * state.done / max(total, 1))))
+            self._set_progress_value(int(round(1000 * state.done / max(total, 1))))
             self.progress_label.setText(f"{state.done} of {total} cases stored, {state.failed} failed"
                                         + (" (running: preparing the cases…)" if self.current == self.running
                                            else ""))
         else:
-            self.progress_bar.setValue(0)
+            self._set_progress_value(0)
             self.progress_label.setText("")
 
     # ------------------------------------------------------------------ views
@@ -1010,11 +1025,17 @@ def _report_job(path: str, state: StudyState) -> str:
 
 
 def show_figure(panel: PlotPanel, figure: Figure | None) -> None:
-    """Draw a one-panel figure description on ``panel`` (None: its placeholder)."""
-    panel.clear()
+    """Draw a one-panel figure description on ``panel`` (None: its placeholder); on the same axes, the
+    items already drawn are given the new data (PlotPanel.set_items: a running study's map redrawn)."""
     if figure is None:
+        panel.clear()
         return
-    panel.set_axes((figure.x.name, figure.x.unit), (figure.panels[0].y.name, figure.panels[0].y.unit))
+    axes = (figure.x.name, figure.x.unit), (figure.panels[0].y.name, figure.panels[0].y.unit)
+    if panel.has_axes(*axes):
+        panel.set_items(list(figure.panels[0].items))
+        _set_limits(panel, figure)
+        return
+    panel.set_axes(*axes)
     for item in figure.panels[0].items:
         if isinstance(item, HeatMap):
             panel.add_heat_map(item.name, item.x, item.y, item.values, item.label, item.colormap)
@@ -1027,5 +1048,9 @@ def show_figure(panel: PlotPanel, figure: Figure | None) -> None:
         elif isinstance(item, Line):
             panel.add_line(item.name, item.x, item.y, item.color, item.width, item.dashed, item.marker,
                            item.marker_size, item.connect, item.legend)
+    _set_limits(panel, figure)
+
+
+def _set_limits(panel: PlotPanel, figure: Figure) -> None:
     if figure.x.limits is not None and figure.panels[0].y.limits is not None:
         panel.plot_item.setRange(xRange=figure.x.limits, yRange=figure.panels[0].y.limits, padding=0.02)
