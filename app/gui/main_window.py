@@ -256,6 +256,14 @@ class MainWindow(QMainWindow):
         self.statusBar().showMessage(f"Saved {path}", 5000)
         return True
 
+    def run_file_task(self, doing: str, fn, **kwargs) -> tuple[bool, object]:
+        """A page's own file work (the Sweeps page saves the project before a study starts): as the
+        window's open and save, off the GUI thread with the controls disabled; (ok, result or message).
+        (False, message) while another file action runs."""
+        if self._file_action:
+            return False, f"{self._file_action} is still running"
+        return self._run_file_task(doing, fn, **kwargs)
+
     def _run_file_task(self, doing: str, fn, **kwargs) -> tuple[bool, object]:
         """Run ``fn(**kwargs)`` in ``file_runner`` and wait for it with the window's controls disabled.
 

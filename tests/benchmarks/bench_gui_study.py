@@ -58,10 +58,12 @@ def main() -> None:
     assert window.save_to(path)   # a draft is part of the project: a study starts only on a saved one
     total = page.current_setup().case_count()
     meter = GapMeter()
+    wait(app, 0.2)
+    meter.phase()
     start = time.perf_counter()
     page.start()
     start_click = (time.perf_counter() - start) * 1e3
-    meter.phase()   # the study runs from here: the click itself is reported on its own
+    during_click = meter.phase()   # the study runs from here: the click itself is reported on its own
     wait(app, 3600.0, lambda: page.states.get("paper-300") is not None and page.states["paper-300"].done >= total // 2
          or not page.run_runner.busy)
     first = meter.phase()
@@ -70,7 +72,8 @@ def main() -> None:
     second = meter.phase()
     wall = time.perf_counter() - start
     print(f"cases: {total}, wall {wall:.1f} s ({wall / total:.2f} s per case on {page.workers_box.value()} workers)")
-    print(f"the Start click itself (saves the project with the draft taken out): {start_click:.0f} ms")
+    print(f"the Start click itself (saves the project with the draft taken out, off the GUI thread): "
+          f"{start_click:.0f} ms, the event loop's largest gap in it {during_click[0]:.0f} ms")
     print(f"largest event-loop gap, first half (map tab): {first[0]:.0f} ms over {first[1]} ticks")
     print(f"largest event-loop gap, second half (surface tab): {second[0]:.0f} ms over {second[1]} ticks")
     if args.screenshots is not None:

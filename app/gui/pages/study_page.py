@@ -905,10 +905,9 @@ class StudyPage(Page):
             return False
         studies = self.model.section("studies")
         studies = dataclasses.replace(studies, drafts=tuple(r for r in studies.drafts if r.name != setup.name))
-        try:
-            saved = save_project(dataclasses.replace(self.model.project, studies=studies), path)
-        except InputError as exc:
-            QMessageBox.warning(self, "Cannot start the study", f"{exc}\nThe draft is kept.")
+        ok, saved = self._save_in_background(dataclasses.replace(self.model.project, studies=studies), path)
+        if not ok:
+            QMessageBox.warning(self, "Cannot start the study", f"{saved}\nThe draft is kept.")
             return False
         # shown as a study from here on, so that the draft leaving the list does not change the study shown
         self.states[setup.name] = StudyState(setup.name, setup=dataclasses.replace(setup, control=study.control))
@@ -917,6 +916,17 @@ class StudyPage(Page):
         self.model.mark_saved(saved, path)
         self.undo_stack.clear()
         return True
+
+    def _save_in_background(self, project, path: str) -> tuple[bool, object]:
+        """(True, the saved project) or (False, why): saved off the GUI thread by the main window's file
+        task (a save takes up to a second; the window keeps drawing); here, in a page without one."""
+        run = getattr(self.window(), "run_file_task", None)
+        if run is not None:
+            return run("Saving the project…", save_project, project=project, path=path)
+        try:
+            return True, save_project(project, path)
+        except InputError as exc:
+            return False, str(exc)
 
     def _keep_unstarted_draft(self) -> None:
         """After a study started from a draft stopped: if it never reached the file (it failed before its
