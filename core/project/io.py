@@ -5,8 +5,10 @@ all hold ``project_lock(path)`` while they have the file open, so a save never
 replaces the file in the middle of an append, it carries over every case
 appended before it, and a read never meets a half-done write (HDF5 also refuses
 to open a file for writing that the same process has open). The lock is per
-process; two programs must not write one project file at the same time (HDF5's
-own file locking then refuses the second).
+process. Between programs HDF5's own file lock holds: a program that finds the
+file open in another (a study's writer appending, ``semirail study summary``
+reading) waits for it (``open_h5``, up to LOCK_WAIT_S); two programs must still
+not write one project file at the same time.
 """
 
 from __future__ import annotations
