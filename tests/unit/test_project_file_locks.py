@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import subprocess
 import sys
-import time
 
 from core.project import load_project, new_project, save_project
 from core.project.results_store import Column, ResultsWriter, content_key, read_study
@@ -33,10 +32,9 @@ def test_a_reader_waits_for_a_writer_in_another_process(tmp_path):
     save_project(new_project(), path)
     child = _held(path, "a", 0.6)
     try:
-        start = time.monotonic()
+        # with HDF5's file locking on (its default) this read fails at once without the wait
+        # (LOCK_WAIT_S = 0 makes it a ProjectFileError)
         assert load_project(path).layout == new_project().layout
-        # with HDF5's file locking on (its default) the read could only start once the writer let go
-        assert child.poll() is not None or time.monotonic() - start < 0.6
     finally:
         child.wait()
         child.stdout.close()
