@@ -27,8 +27,8 @@ minutes. The track is periodic with period N·dx.
 
 from __future__ import annotations
 
+import functools
 import math
-import threading
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -155,29 +155,21 @@ def generate_irregularity(settings: IrregularitySettings) -> TrackIrregularity:
     ``settings.seed``; the phases of every FFT harmonic are drawn whatever the
     band, so a harmonic keeps its phase when the band changes. Arrays of
     shape (N,) with N = sample_count(length, dx), read-only: the last few tracks
-    are kept (``_RECENT``) and handed out again for the same settings, so a study's
+    are kept (``_recent``) and handed out again for the same settings, so a study's
     hundreds of cases on one seed synthesise it once (an 8 km track at 0.25 m is
     an FFT of 32 001 points: about 0.1 s, a quarter of a 20 s case's own time).
     """
     try:
-        key = hash(settings)
+        hash(settings)
     except TypeError:  # a spectrum holding arrays (a PSD table): not kept
         return _synthesise(settings)
-    with _RECENT_LOCK:
-        for kept_settings, track in _RECENT:
-            if hash(kept_settings) == key and kept_settings == settings:
-                return track
-    track = _synthesise(settings)
-    with _RECENT_LOCK:
-        _RECENT.insert(0, (settings, track))
-        del _RECENT[_RECENT_SIZE:]
-    return track
+    return _recent(settings)
 
 
-_RECENT: list = []
-"""(settings, track) of the latest tracks generated, newest first."""
-_RECENT_SIZE = 4
-_RECENT_LOCK = threading.Lock()
+@functools.lru_cache(maxsize=4)
+def _recent(settings: IrregularitySettings) -> TrackIrregularity:
+    """The latest tracks generated, by their (hashable) settings."""
+    return _synthesise(settings)
 
 
 def _synthesise(settings: IrregularitySettings) -> TrackIrregularity:
