@@ -488,12 +488,16 @@ class DamperPage(Page):
         self.fit_progress.setVisible(busy)
         self.fit_cancel_button.setVisible(busy)
 
+    def _still_applies(self, candidate: FitCandidate) -> bool:
+        """Whether a fit was made of the records and the model the project holds now."""
+        section = self.model.section("damper")
+        return candidate.still_applies(section.model, section.records)
+
     def _fit_done(self, candidate: FitCandidate | None, _seconds: float) -> None:
         """Show the finished fit beside the model in use; the project is left as it is."""
         if candidate is None:
             return
-        section = self.model.section("damper")
-        if not candidate.still_applies(section.model, section.records):
+        if not self._still_applies(candidate):
             self._fit_failed("the records or the model in use changed while fitting; fit again")
             return
         self.pending_fit = candidate
@@ -512,10 +516,10 @@ class DamperPage(Page):
         candidate = self.pending_fit
         if candidate is None:
             return
-        section = self.model.section("damper")
-        if not candidate.still_applies(section.model, section.records):
+        if not self._still_applies(candidate):
             self._drop_pending("The waiting fit no longer applies: the records or the model in use changed.")
             return
+        section = self.model.section("damper")
         self.pending_fit = None
         self.comparison.show_candidate(None, note="The new fit was accepted: it is the model in use (Undo "
                                                   "restores the previous one).")
