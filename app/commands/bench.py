@@ -19,8 +19,9 @@ Timed, compilation excluded, one core:
 - ``engine_flexible_s``: the engine on the flexible track (the default of single runs and curves);
 - ``engine_controlled_s``: the same case controlled (SH-ADD with adaptive α, the MR damper through its
   inverse model, τ1 = 20 ms, τ2 = 10 ms, the controller at 1 kHz), and ``controlled_overhead`` =
-  engine_controlled_s / engine_s: what the controller costs, its own work and the shorter step that
-  fits its 1 ms interval (0.5 ms instead of 0.625 ms).
+  engine_controlled_s / engine_s: what the controller costs — its 20 000 samples (sensors, strategy,
+  inverse model, the damper's laws at each new current) and the Bouc–Wen damper in the right-hand
+  side — at the passive run's step (the controller samples between steps, core.sim.run).
 
 Prints one JSON object with ``engine_s``, ``scipy_s``, ``speedup`` (scipy_s / engine_s) and
 ``realtime_factor`` (simulated seconds per wall-clock second of the engine), the other timings, and

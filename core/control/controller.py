@@ -34,7 +34,7 @@ from core.control.description import RMS_UNITS, STRATEGIES, ControlSettings
 from core.control.laws import PASSIVE_HIGH, PASSIVE_LOW, SH_ADD, switching_damping
 from core.damper.bouc_wen import BoucWenDamper, P_UMAX, P_UMIN, coil_control_step, compile_damper
 from core.damper.held import N_HELD, held_coefficients
-from core.damper.inverse import InverseModel, compile_inverse, inverse_current_into
+from core.damper.inverse import InverseModel, compile_inverse, inverse_currents_into, work_size
 from core.errors import InputError
 
 CONTROL_SIGNALS = ("v_body_seen", "v_frame_seen", "a_body_seen", "desired_force", "command", "applied", "alpha",
@@ -56,12 +56,13 @@ acceleration unit of eq. (15) in m/s²; gain k_e; body_end (n_slots,) 1 where a 
 car body; damper: core.damper.bouc_wen.compile_damper; inverse: compile_inverse."""
 
 ControlData = namedtuple("ControlData", ("seen", "commands", "window", "window_sum", "previous", "current",
-                                         "held", "signals", "hidden"))
+                                         "held", "signals", "asked", "work"))
 """The controller's run data (``control_data``): seen (n1 + 1, n_slots, 6) the collection delay line,
 commands (n2 + 1, n_slots) the execution delay line, window (w, n_slots) the squared accelerations of
 α's RMS window and window_sum (n_slots,) their sum, previous (n_slots,) I_(k−1), current (n_slots,)
-the coil's current, held (n_slots,) the current the slots' coefficients were last evaluated at, signals (n_slots, N_CONTROL_SIGNALS) the last sample's CONTROL_SIGNALS, hidden the
-inverse model's scratch (its first layer's activations)."""
+the coil's current, held (n_slots,) the current the slots' coefficients were last evaluated at, signals (n_slots, N_CONTROL_SIGNALS) the last sample's CONTROL_SIGNALS, asked (4, n_slots) the
+inverse model's inputs (x, v, F_in) and its answers for the slots of a sample, work the inverse
+model's scratch (core.damper.inverse.work_size)."""
 
 
 def compile_control(settings: ControlSettings | None, damper: BoucWenDamper, inverse: InverseModel | None,
@@ -100,24 +101,25 @@ def control_data(model: ControlModel, settings: ControlSettings | None) -> Contr
     return ControlData(np.zeros((model.n1 + 1, n_slots, _SENSE)), np.full((model.n2 + 1, n_slots), rest),
                        np.zeros((max(window, 1), n_slots)), np.zeros(n_slots), np.full(n_slots, rest),
                        np.full(n_slots, rest), np.full(n_slots, rest), np.zeros((n_slots, N_CONTROL_SIGNALS)),
-                       np.zeros(int(model.inverse[1]) if model.inverse.size else 1))
+                       np.zeros((4, n_slots)), np.zeros(work_size(model.inverse, n_slots) if model.inverse.size else 1))
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def control_sample(k, model, data, sensors, slot_command, slot_held):
     """Controller sample k: read ``sensors`` (n_slots, 6), update ``data``, write the held commands
     (slot_command (n_slots,) for "ideal", slot_held (n_slots, N_HELD) for "mr"). Module docstring."""
-    seen, commands, window, signals = data.seen, data.commands, data.window, data.signals
+    seen, commands, window, signals, asked = data.seen, data.commands, data.window, data.signals, data.asked
     damper = model.damper
     lines1, lines2, width = seen.shape[0], commands.shape[0], window.shape[0]
-    for i in range(sensors.shape[0]):
+    n_slots = sensors.shape[0]
+    switching = model.mr == 1 and model.strategy != PASSIVE_LOW and model.strategy != PASSIVE_HIGH
+    for i in range(n_slots):
         # 1. collection delay: written at k, read back n1 samples later (zeros before the first write)
         for j in range(sensors.shape[1]):
             seen[k % lines1, i, j] = sensors[i, j]
         old = (k + 1) % lines1
         v_body, v_frame, a_body = seen[old, i, 0], seen[old, i, 1], seen[old, i, 2]
         v = seen[old, i, 4]  # the damper's velocity the desired force is made of, as the strategy saw it
-        x_here, v_here, force_here = sensors[i, 3], sensors[i, 4], sensors[i, 5]  # the damper's own loop
         # α: fixed (eq. 14) or from the RMS of the seen acceleration over the window (eq. 15)
         alpha = model.alpha_fixed
         if model.adaptive == 1:
@@ -129,17 +131,24 @@ def control_sample(k, model, data, sensors, slot_command, slot_held):
         # 2. the strategy's law
         c, rule = switching_damping(model.strategy, v_body, v_frame, a_body, alpha, model.c_min, model.c_max)
         desired = c * v
-        # 3. the command
+        signals[i, 0], signals[i, 1], signals[i, 2], signals[i, 3] = v_body, v_frame, a_body, desired
+        signals[i, 6] = alpha if model.strategy == SH_ADD else math.nan
+        signals[i, 7] = rule
+        # the damper's own loop reads its stroke, velocity and force where it is, at this sample
+        asked[0, i], asked[1, i] = sensors[i, 3], sensors[i, 4]
+        asked[2, i] = desired + model.gain * (desired - sensors[i, 5])
+    # 3. the commands: the inverse model for every slot at once (its activations in vector lanes)
+    if switching:
+        inverse_currents_into(asked[0], asked[1], asked[2], data.previous, model.inverse, data.work, asked[3])
+    for i in range(n_slots):
         if model.mr == 0:
-            command = desired
+            command = signals[i, 3]
         elif model.strategy == PASSIVE_LOW:
             command = damper[P_UMIN]
         elif model.strategy == PASSIVE_HIGH:
             command = damper[P_UMAX]
         else:
-            wanted = desired + model.gain * (desired - force_here)
-            command = inverse_current_into(x_here, v_here, wanted, data.previous[i], model.inverse, data.hidden)
-            command = min(max(command, damper[P_UMIN]), damper[P_UMAX])
+            command = min(max(asked[3, i], damper[P_UMIN]), damper[P_UMAX])
         data.previous[i] = command
         # 4. execution delay
         commands[k % lines2, i] = command
@@ -154,10 +163,7 @@ def control_sample(k, model, data, sensors, slot_command, slot_held):
                 held_coefficients(middle, damper, slot_held[i])
                 data.held[i] = middle
             applied = middle
-        signals[i, 0], signals[i, 1], signals[i, 2] = v_body, v_frame, a_body
-        signals[i, 3], signals[i, 4], signals[i, 5] = desired, command, applied
-        signals[i, 6] = alpha if model.strategy == SH_ADD else math.nan
-        signals[i, 7] = rule
+        signals[i, 4], signals[i, 5] = command, applied
 
 
 def held_at_rest(model: ControlModel, n_slots: int) -> np.ndarray:

@@ -18,7 +18,10 @@ acceleration there, all in the track frame [m/s, m/s²]. The desired force on th
 
 Delays: the sensors' signals reach the controller τ1 later (collection delay), its command reaches
 the damper τ2 later (execution delay). Both are whole samples of the controller's rate: a τ that is not
-is refused with a message (rather than rounded, so a delay study gets the delays it names).
+is refused with a message (rather than rounded, so a delay study gets the delays it names). The
+controller samples on its own clock, between the vehicle's integration steps where they fall; its
+commands act from the end of the step a sample falls in, a computation latency of 0 to one step (0–0.625
+ms at the automatic step) on top of τ1 and τ2 (core.sim.run, Controller).
 """
 
 from __future__ import annotations

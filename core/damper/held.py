@@ -49,6 +49,12 @@ def _relaxation(shape, a, n, scale):
     return n * a * scale * (abs(shape) / a) ** (1.0 / n)
 
 
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def held_force(x, v, z, row):
+    """F [N] of eq. (16) alone (``held_force_and_rate``'s first value, without the power its rate needs)."""
+    return row[0] * v + row[1] * x - row[2] + row[3] * z + row[4]
+
+
 @njit(cache=True, nogil=True, error_model="numpy")
 def held_force_and_rate(x, v, z, row):
     """(F [N], dz/dt [m/s], relaxation [1/s]) at displacement x [m], velocity v [m/s], state z [m] with
@@ -61,7 +67,7 @@ def held_force_and_rate(x, v, z, row):
     0 A) ∂ż/∂z is unbounded at z = 0, where the term it belongs to vanishes and limits nothing. At
     2.5 A on the paper's damper it is about 8.5e3 1/s per m/s of stroke velocity.
     """
-    force = row[0] * v + row[1] * x - row[2] + row[3] * z + row[4]
+    force = held_force(x, v, z, row)
     loading = v * z > 0.0
     sign = 1.0 if loading else -1.0
     rate = v * (row[7] - (row[6] + row[5] * sign) * abs(z * row[9]) ** row[8])

@@ -19,7 +19,7 @@ teach the clip: a force beyond the reach at the state asks for the nearer
 limit. They lean to the lowest control (70 %) because a semi-active demand
 sits at the passive-off force wherever its sign is not dissipative. The effect
 on the tracking is measured in core.damper.tracking. Inference: the numba
-kernel ``inverse_current`` on the flat array of ``compile_inverse``, without
+kernels ``inverse_current`` and ``inverse_currents_into`` (several at once) on the flat array of ``compile_inverse``, without
 allocation.
 
 Flat layout: [n_in, h1, h2, in_mean(n_in), in_std(n_in), out_mean, out_std,
@@ -123,24 +123,76 @@ def compile_inverse(model: InverseModel) -> np.ndarray:
 @njit(cache=True, nogil=True)
 def inverse_current(x, v, force, u_prev, net):
     """The control I_k [A or V] for displacement x [m], velocity v [m/s], force [N], I_(k−1)."""
-    return inverse_current_into(x, v, force, u_prev, net, np.empty(int(net[1])))
+    out = np.empty(1)
+    inverse_currents_into(np.full(1, x), np.full(1, v), np.full(1, force), np.full(1, u_prev), net,
+                          np.empty(int(net[1] + net[2])), out)
+    return out[0]
+
+
+# e^r = Σ r^k / k!, k = 0 … 15: for r ≤ 0.625 the first term left out is below 1e-16 of the sum
+_EXP_TERMS = tuple(1.0 / math.factorial(k) for k in range(16))
+_TANH_CLAMP = 20.0  # |x| beyond which tanh(x) rounds to ±1 (1 − tanh 20 = 8e-18)
 
 
 @njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _tanh(x):
-    """tanh(x) from one exp: 1 − 2/(e^{2|x|} + 1) with the sign of x (e^{2|x|} overflows to inf for
-    |x| > 355, giving ±1 exactly). Within a few ulp of math.tanh in absolute terms (2e-16 near 0, where
-    the relative error grows, which a network's activation does not feel), at about half its cost:
-    libm's tanh was a fifth of a controlled run's time loop (20 per call, four calls per sample)."""
-    magnitude = 1.0 - 2.0 / (math.exp(2.0 * abs(x)) + 1.0)
+    """tanh(x) = 1 − 2/(e + 1) with e = e^{2|x|} and the sign of x: e from a Taylor polynomial of
+    e^{2|x|/64} (|x| ≤ 20: its argument ≤ 0.625), squared six times. Only multiplications, additions
+    and one division, so a loop of them runs in the CPU's vector lanes (libm's exp or tanh is a call,
+    one at a time: the network's 20 activations per slot were a seventh of a controlled run). The six
+    squarings multiply e's rounding error by 64: within 1e-14 of math.tanh, absolute (measured 6e-15,
+    near |x| = 0.1; a network's activation feels absolute errors only, its output current then moves
+    by ~1e-13 A), tests/unit/test_damper_inverse.py. (E ← E·(2 + E) on E = e − 1 keeps 2 ulp, but its
+    longer chain made the network 25 % slower.) ±1 beyond |x| = 20; NaN stays NaN."""
+    a = abs(x)
+    a = a if not a > _TANH_CLAMP else _TANH_CLAMP
+    r = a * (2.0 / 64.0)
+    e = _EXP_TERMS[15]
+    e = e * r + _EXP_TERMS[14]
+    e = e * r + _EXP_TERMS[13]
+    e = e * r + _EXP_TERMS[12]
+    e = e * r + _EXP_TERMS[11]
+    e = e * r + _EXP_TERMS[10]
+    e = e * r + _EXP_TERMS[9]
+    e = e * r + _EXP_TERMS[8]
+    e = e * r + _EXP_TERMS[7]
+    e = e * r + _EXP_TERMS[6]
+    e = e * r + _EXP_TERMS[5]
+    e = e * r + _EXP_TERMS[4]
+    e = e * r + _EXP_TERMS[3]
+    e = e * r + _EXP_TERMS[2]
+    e = e * r + _EXP_TERMS[1]
+    e = e * r + _EXP_TERMS[0]
+    e = e * e
+    e = e * e
+    e = e * e
+    e = e * e
+    e = e * e
+    e = e * e
+    magnitude = 1.0 - 2.0 / (e + 1.0)
     return magnitude if x >= 0.0 else -magnitude
 
 
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath={"contract"})
+def _activate(values, start, stop):
+    """values[start:stop] = tanh of themselves: a loop the compiler puts into vector lanes (LLVM does
+    so here only where it may fuse a multiply and an add into one FMA, "contract"; the same in every
+    lane and in the scalar rest, so a value does not depend on where in the loop it is)."""
+    for i in range(start, stop):
+        values[i] = _tanh(values[i])
+
+
+def work_size(net: np.ndarray, n: int) -> int:
+    """Length of the scratch ``inverse_currents_into`` needs for n inputs at once (h1 + h2 per input)."""
+    return int(net[1] + net[2]) * n
+
+
 @njit(cache=True, nogil=True, error_model="numpy")
-def inverse_current_into(x, v, force, u_prev, net, hidden):
-    """``inverse_current`` with the first layer's activations in the scratch array ``hidden`` (h1,): no
-    allocation, for a caller in a time loop (a controlled vehicle run calls it four times per
-    controller sample)."""
+def inverse_currents_into(x, v, force, u_prev, net, work, out):
+    """``inverse_current`` for n inputs at once (arrays (n,): a controlled vehicle run asks for its four
+    slots at each controller sample), into out (n,), with the scratch work (``work_size``): no
+    allocation. Layer by layer, each layer's activations of all n in one run of ``_activate``; every
+    input's sums in the same order as one at a time, so its result does not depend on n."""
     n_in, h1, h2 = int(net[0]), int(net[1]), int(net[2])
     scale = 3 + 2 * n_in
     w1 = scale + 4
@@ -148,30 +200,37 @@ def inverse_current_into(x, v, force, u_prev, net, hidden):
     w2 = b1 + h1
     b2 = w2 + h2 * h1
     w3 = b2 + h2
-    # the inputs scaled once, the first layer once, then the second layer neuron by neuron
-    s0 = (x - net[3]) / net[3 + n_in]
-    s1 = (v - net[4]) / net[4 + n_in]
-    s2 = (force - net[5]) / net[5 + n_in]
-    s3 = (u_prev - net[6]) / net[6 + n_in]
-    for i in range(h1):
-        row = w1 + i * n_in
-        hidden[i] = _tanh(net[b1 + i] + net[row] * s0 + net[row + 1] * s1 + net[row + 2] * s2 + net[row + 3] * s3)
-    out = net[w3 + h2]
-    for j in range(h2):
-        acc = net[b2 + j]
-        row = w2 + j * h1
+    n = x.shape[0]
+    second = h1 * n  # work: the first layer's n·h1 values (neuron-major), then the second's n·h2
+    for k in range(n):
+        s0 = (x[k] - net[3]) / net[3 + n_in]
+        s1 = (v[k] - net[4]) / net[4 + n_in]
+        s2 = (force[k] - net[5]) / net[5 + n_in]
+        s3 = (u_prev[k] - net[6]) / net[6 + n_in]
         for i in range(h1):
-            acc += net[row + i] * hidden[i]
-        out += net[w3 + j] * _tanh(acc)
-    u = net[scale] + net[scale + 1] * out
-    return min(max(u, net[scale + 2]), net[scale + 3])
+            row = w1 + i * n_in
+            work[i * n + k] = net[b1 + i] + net[row] * s0 + net[row + 1] * s1 + net[row + 2] * s2 + net[row + 3] * s3
+    _activate(work, 0, second)
+    for j in range(h2):
+        row = w2 + j * h1
+        for k in range(n):
+            acc = net[b2 + j]
+            for i in range(h1):
+                acc += net[row + i] * work[i * n + k]
+            work[second + j * n + k] = acc
+    _activate(work, second, second + h2 * n)
+    for k in range(n):
+        total = net[w3 + h2]
+        for j in range(h2):
+            total += net[w3 + j] * work[second + j * n + k]
+        u = net[scale] + net[scale + 1] * total
+        out[k] = min(max(u, net[scale + 2]), net[scale + 3])
 
 
 @njit(cache=True, nogil=True)
 def _predict(net, x, v, force, u_prev):
     out = np.empty(x.shape[0])
-    for i in range(x.shape[0]):
-        out[i] = inverse_current(x[i], v[i], force[i], u_prev[i], net)
+    inverse_currents_into(x, v, force, u_prev, net, np.empty(int(net[1] + net[2]) * x.shape[0]), out)
     return out
 
 

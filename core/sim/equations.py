@@ -39,7 +39,7 @@ from numba import njit
 
 from core.contact.creep import LAWS, law_params
 from core.contact.geometry import ContactTable, build_contact_table
-from core.damper.held import N_HELD, held_force_and_rate
+from core.damper.held import N_HELD, held_force, held_force_and_rate
 from core.params.units import G0
 from core.sim.track_support import TrackSupport, n_rail_states
 from core.sim.wheel_rail import N_SIDE_COLUMNS, OUT_COLUMNS, rest_forces, side_table, static_sink, wheel_contact
@@ -554,13 +554,7 @@ a, as its damper sees them: extension positive) and its damper force [N] (positi
 N_SLOT_SENSORS = len(SLOT_SENSORS)
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
-def _lateral_rate(x, node_t, node_r, node, p0, p2):
-    """Lateral (y) rate of point p of ``node`` from the DOF rates x: ẏ + ψ̇·p_x − φ̇·p_z."""
-    return x[node_t[node, 1]] + x[node_r[node, 2]] * p0 - x[node_r[node, 0]] * p2
-
-
-@njit(cache=True, nogil=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def slot_sensors(y, dy, m, inputs, body_end, out):
     """The sensors of every slot at state y with derivative dy (SLOT_SENSORS), into out (n_slots,
     N_SLOT_SENSORS).
@@ -570,8 +564,9 @@ def slot_sensors(y, dy, m, inputs, body_end, out):
     the forces; on straight track the frames are zero). body_end (n_slots,) int: 1 where end b is on
     the car body.
     """
+    # Every index read once into a scalar and the slot's axis by a branch (a tuple indexed at run
+    # time, or slices of y, made this four times slower: 480 ns against 110 ns for the four slots).
     n = m.mass.shape[0]
-    q, v, a = y[:n], y[n:2 * n], dy[n:2 * n]
     frame = inputs.work[3]
     node_t, node_r = m.node_t, m.node_r
     for i in range(m.slot_axis.shape[0]):
@@ -581,20 +576,25 @@ def slot_sensors(y, dy, m, inputs, body_end, out):
         for end in range(2):
             node = m.slot_nodes[i, end]
             p0, p1, p2 = m.slot_points[i, end, 0], m.slot_points[i, end, 1], m.slot_points[i, end, 2]
-            rx, ry, rz = q[node_r[node, 0]] + frame[node, 1], q[node_r[node, 1]], q[node_r[node, 2]] + frame[node, 2]
-            shift = (q[node_t[node, 0]] + ry * p2 - rz * p1, q[node_t[node, 1]] + frame[node, 0] + rz * p0 - rx * p2,
-                     q[node_t[node, 2]] + rx * p1 - ry * p0)
-            wx, wy, wz = v[node_r[node, 0]], v[node_r[node, 1]], v[node_r[node, 2]]
-            speed = (v[node_t[node, 0]] + wy * p2 - wz * p1, v[node_t[node, 1]] + wz * p0 - wx * p2,
-                     v[node_t[node, 2]] + wx * p1 - wy * p0)
-            sign = 1.0 if end == 1 else -1.0
-            relative += sign * shift[axis]
-            rate += sign * speed[axis]
-            if end == body_end[i]:
-                out[i, 0] = speed[1]
-                out[i, 2] = _lateral_rate(a, node_t, node_r, node, p0, p2)
+            t0, t1, t2 = node_t[node, 0], node_t[node, 1], node_t[node, 2]
+            r0, r1, r2 = node_r[node, 0], node_r[node, 1], node_r[node, 2]
+            rx, ry, rz = y[r0] + frame[node, 1], y[r1], y[r2] + frame[node, 2]
+            wx, wy, wz = y[n + r0], y[n + r1], y[n + r2]
+            if axis == 0:
+                shift, speed = y[t0] + ry * p2 - rz * p1, y[n + t0] + wy * p2 - wz * p1
+            elif axis == 1:
+                shift, speed = y[t1] + frame[node, 0] + rz * p0 - rx * p2, y[n + t1] + wz * p0 - wx * p2
             else:
-                out[i, 1] = speed[1]
+                shift, speed = y[t2] + rx * p1 - ry * p0, y[n + t2] + wx * p1 - wy * p0
+            sign = 1.0 if end == 1 else -1.0
+            relative += sign * shift
+            rate += sign * speed
+            lateral = y[n + t1] + wz * p0 - wx * p2  # the point's lateral velocity
+            if end == body_end[i]:
+                out[i, 0] = lateral
+                out[i, 2] = dy[n + t1] + dy[n + r2] * p0 - dy[n + r0] * p2  # its acceleration: ÿ + ψ̈·p_x − φ̈·p_z
+            else:
+                out[i, 1] = lateral
         out[i, 3], out[i, 4] = relative, rate
         kind = m.slot_kind[i]
         if kind == 0:
@@ -602,4 +602,4 @@ def slot_sensors(y, dy, m, inputs, body_end, out):
         elif kind == 1:
             out[i, 5] = inputs.slot_command[i]
         else:
-            out[i, 5] = held_force_and_rate(relative, rate, y[m.slot_state[i]], inputs.slot_held[i])[0]
+            out[i, 5] = held_force(relative, rate, y[m.slot_state[i]], inputs.slot_held[i])

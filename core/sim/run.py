@@ -49,6 +49,18 @@ a stroke faster than about 0.5 m/s outruns a step of 0.5 ms (seen with long cont
 delayed control drives the car into large motions). The loop splits such a step too, so that each
 piece times that rate stays within 0.8 × the scheme's stable limit (_RELAXATION_BOUND).
 
+Controller. A controller (core.control.controller) samples on its own clock, at t_k = k / rate
+exactly, whatever the step: the step is the passive run's, only kept no longer than the controller's
+interval (RunSettings.step), so that a step holds at most one sample. A sample that falls inside a
+step reads its sensors from the state at t_k, the cubic Hermite interpolant between the step's ends
+(``_state_between``: error O(h⁴), below the scheme's O(h²)); its commands act from the end of that
+step. So between the sample and the actuation lies a computation latency of 0 to one step (0–0.625
+ms at the automatic step on rigid rails, 0.31 ms on average, repeating every 5 ms at 1 kHz): the
+paper puts its processor's at about 0.7 ms and neglects it (Sec. 5.1); τ1 and τ2 come on top, in
+whole samples. Where the step divides the interval every sample falls on a step's end and the
+latency is zero. Sampling at step ends instead (a step of 0.5 ms for 1 kHz) cost 25 % more steps
+than the passive run for the same accuracy.
+
 Status. A run ends early as "diverged" at a non-finite state or where a step would need more than
 MAX_SUBSTEPS pieces (a state running away), "wheel_lift" when a wheel has
 risen above its rail by more than ``wheel_lift_limit`` (the main point's penetration below minus
@@ -191,8 +203,9 @@ class RunSettings:
 
     def step(self, control_rate: float = 0.0) -> tuple[float, int]:
         """(step h [s], steps per output sample): ``dt`` or the automatic step (for the lowest speed of
-        the run), fitted to the output interval, and to the controller's interval where a controller
-        samples at ``control_rate`` [Hz] (0: none): its interval must then divide the output interval."""
+        the run), fitted to the output interval. Where a controller samples at ``control_rate`` [Hz]
+        (0: none), its interval must divide the output interval and no step is longer than it (so a
+        step holds at most one controller sample; module docstring, Controller)."""
         if self.dt > 0.0:
             target = self.dt
         elif self.track_support.enabled:
@@ -207,11 +220,26 @@ class RunSettings:
             if abs(per_output - round(per_output)) > 1e-9 * per_output or round(per_output) < 1:
                 raise InputError(f"the controller's rate ({control_rate:g} Hz) must be a whole multiple of the "
                                  f"output rate ({self.output_rate:g} Hz)")
-            per_control = max(1, math.ceil(1.0 / control_rate / target - 1e-9))
-            every = int(round(per_output)) * per_control
-        else:
-            every = max(1, math.ceil(interval / target - 1e-9))
+            target = min(target, 1.0 / control_rate)
+        every = max(1, math.ceil(interval / target - 1e-9))
         return interval / every, every
+
+
+def control_schedule(every: int, per_output: int) -> tuple[np.ndarray, np.ndarray]:
+    """Where the controller samples of an output interval of ``every`` steps fall when ``per_output``
+    samples divide it evenly (every ≥ per_output: at most one sample per step): per step of the
+    interval, the sample j (1 … per_output, 0 for none) that falls in it and its place in the step as
+    a fraction w of the step (0 < w ≤ 1; 1 at the step's end). Exact integer arithmetic: sample j lies
+    at j·every/per_output steps from the interval's start."""
+    if every < per_output:
+        raise ValueError("control_schedule: more controller samples than steps in an output interval")
+    sample = np.zeros(every, dtype=np.int64)
+    place = np.zeros(every)
+    for j in range(1, per_output + 1):
+        end = -(-j * every // per_output)  # the step (1-based) whose end is at or after the sample
+        sample[end - 1] = j
+        place[end - 1] = (j * every - (end - 1) * per_output) / per_output
+    return sample, place
 
 
 @dataclass(frozen=True, eq=False)
@@ -388,10 +416,40 @@ def _outside_table(contact, reach):
     return False
 
 
+def sensed_states(compiled) -> np.ndarray:
+    """The states the slots' sensors read (core.sim.equations.slot_sensors), sorted: the position and
+    velocity of every DOF of the slots' nodes (translations and rotations) and each slot's own state."""
+    model = model_arrays(compiled)
+    n = model.mass.shape[0]
+    nodes = np.unique(model.slot_nodes)
+    dofs = np.unique(np.concatenate([model.node_t[nodes].ravel(), model.node_r[nodes].ravel()]))
+    return np.unique(np.concatenate([dofs, n + dofs, model.slot_state])).astype(np.int64)
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _state_between(y0, d0, y1, d1, w, h, n, which, y_at, d_at):
+    """The states ``which`` and their derivatives at t0 + w·h (0 ≤ w ≤ 1) inside a step of length h [s]
+    from (y0, d0) at t0 to (y1, d1) at t0 + h, into y_at and d_at (the other entries left as they are):
+    each state by the cubic Hermite interpolant of its end values and rates (a DOF's position, i < n,
+    with its velocity, which is a state itself; every other state with its derivative), the derivative
+    linearly. The interpolant is exact for a cubic in time (error O(h⁴), below the scheme's own), the
+    derivative for a linear one."""
+    v = 1.0 - w
+    b00, b01 = v * v * (1.0 + 2.0 * w), w * w * (3.0 - 2.0 * w)
+    b10, b11 = h * w * v * v, -h * w * w * v
+    for i in which:
+        if i < n:
+            r0, r1 = y0[n + i], y1[n + i]
+        else:
+            r0, r1 = d0[i], d1[i]
+        y_at[i] = b00 * y0[i] + b01 * y1[i] + b10 * r0 + b11 * r1
+        d_at[i] = v * d0[i] + w * d1[i]
+
+
 @njit(cache=True, nogil=True, error_model="numpy")
 def _time_loop(y, h, every, bound, scheme, n_out, m, inputs, slot_schedule, check_from, lift_limit, climb_limit,
-               table_reach, ws_dof, rec_y, rec_dy, rec_contact, rec_forces, control, control_run, per_control,
-               rec_control):
+               table_reach, ws_dof, rec_y, rec_dy, rec_contact, rec_forces, control, control_run, control_at,
+               control_place, sensed, rec_control):
     """Integrate n_out output intervals of ``every`` steps h [s] by ``scheme`` (index in INTEGRATORS); at
     each output sample record y, dy/dt, contact and element forces. A step near a flange wall is split
     into substeps (``_substeps``, with the stable step ``bound`` [s]).
@@ -399,12 +457,16 @@ def _time_loop(y, h, every, bound, scheme, n_out, m, inputs, slot_schedule, chec
     slot_schedule (n_out, n_slots): damper forces of "force" slots, held over each output interval
     (when no controller runs); table_reach [m]: the contact table's lateral range (checked after every
     step, from the start); control, control_run: core.control.controller's ControlModel and
-    ControlData, its sample taken every ``per_control`` steps (from t = 0, before the step) when
-    control.enabled, its signals recorded into rec_control (n_out, n_slots, N_CONTROL_SIGNALS).
-    Returns (samples recorded, status code (index in STATUSES), event time [s], steps taken).
+    ControlData when control.enabled: its samples at t = 0 and where ``control_schedule`` puts them
+    (control_at, control_place (every,): per step of an output interval the sample in it, 1 … P, and its
+    place in the step; sample k = P·output sample + j; inside a step the sensors read the states
+    ``sensed`` (``sensed_states``) interpolated), its signals recorded into rec_control (n_out,
+    n_slots, N_CONTROL_SIGNALS). Returns (samples recorded, status code (index in STATUSES), event time
+    [s], steps taken).
     """
     n = y.shape[0]
     k1, tmp, total = np.empty(n), np.empty(n), np.empty(n)
+    y_start, d_start, y_at, d_at = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
     n_dof = m[0].shape[0]
     slot_force, work = inputs[1], inputs[4]
     contact, forces, relaxation = work[1], work[5], work[7]
@@ -412,12 +474,16 @@ def _time_loop(y, h, every, bound, scheme, n_out, m, inputs, slot_schedule, chec
     support = inputs[3][4][0]
     base = int(support[7])
     n_rail = 4 * ws_dof.shape[0] if support[0] > 0.0 else 0
+    per_output = 0
+    for local in range(every):
+        per_output = max(per_output, control_at[local])
     steps = 0
     # The scheme's path must not depend on what is recorded: the derivative Verlet carries and the
     # substeps of the next step come from the scheme's own evaluations, never from the extra rhs that
     # fills the outputs at each sample (so any output rate with the same step gives the same path).
     sensors = np.zeros((slot_force.shape[0], N_SLOT_SENSORS))
     rhs(0.0, y, total, m, inputs)  # Verlet's derivative at the start (``total`` holds it)
+    k1[:] = total  # RK4's derivative at a step's start, until its stages overwrite it
     if control.enabled == 1:  # the first sample acts from t = 0
         slot_sensors(y, total, m, inputs, control.body_end, sensors)
         control_sample(0, control, control_run, sensors, slot_force, inputs.slot_held)
@@ -432,6 +498,14 @@ def _time_loop(y, h, every, bound, scheme, n_out, m, inputs, slot_schedule, chec
             rhs(sample * every * h, y, total, m, inputs)
             pieces = _substeps(contact, relaxation, h, bound, relaxation_bound)
         for step in range(sample * every, (sample + 1) * every):
+            local = step - sample * every
+            sampled = control.enabled == 1 and control_at[local] > 0
+            place = control_place[local]
+            if sampled and place < 1.0:  # a sample inside the step: keep where the step starts
+                d = k1 if scheme == 0 else total
+                for i in sensed:
+                    y_start[i] = y[i]
+                    d_start[i] = d[i]
             if pieces > MAX_SUBSTEPS:
                 return sample, 1, step * h, steps
             piece = h / pieces
@@ -448,11 +522,17 @@ def _time_loop(y, h, every, bound, scheme, n_out, m, inputs, slot_schedule, chec
             pieces = _substeps(contact, relaxation, h, bound, relaxation_bound)
             if _outside_table(contact, table_reach):
                 return sample, 4, t, steps
-            if control.enabled == 1 and (step + 1) % per_control == 0:
-                # the sensors read the state and the scheme's own last derivative (RK4: its last stage,
-                # Verlet: the step's evaluation); the new commands act from this instant
-                slot_sensors(y, k1 if scheme == 0 else total, m, inputs, control.body_end, sensors)
-                control_sample((step + 1) // per_control, control, control_run, sensors, slot_force,
+            if sampled:
+                # the sensors read the state at the sample's instant: the step's end (with the scheme's
+                # own last derivative: RK4 its last stage, Verlet the step's evaluation) or, inside the
+                # step, its Hermite interpolant; the new commands act from the step's end (module
+                # docstring, Controller)
+                y_seen, d_seen = y, k1 if scheme == 0 else total
+                if place < 1.0:
+                    _state_between(y_start, d_start, y_seen, d_seen, place, h, n_dof, sensed, y_at, d_at)
+                    y_seen, d_seen = y_at, d_at
+                slot_sensors(y_seen, d_seen, m, inputs, control.body_end, sensors)
+                control_sample(sample * per_output + control_at[local], control, control_run, sensors, slot_force,
                                inputs.slot_held)
         t = (sample + 1) * every * h
         rhs(t, y, k1, m, inputs)  # fills the contact and element outputs at the recorded state
@@ -613,7 +693,9 @@ def simulate(vehicle: VehicleDescription, settings: RunSettings, slot_forces: np
     if control is not None and control.needs_inverse:
         inverse = controller.inverse if controller.inverse is not None else default_inverse(control.rate)
     model = compile_control(control, damper, inverse, compiled.slot_body_end)
-    per_control = int(round(1.0 / (control.rate * h))) if control is not None else 1
+    per_output = int(round(control.rate / settings.output_rate)) if control is not None else 1
+    control_at, control_place = control_schedule(every, per_output)
+    sensed = sensed_states(compiled)
     if device == "mr":
         inputs.slot_held[:] = held_at_rest(model, n_slots)
     y = run.y0.copy()
@@ -629,7 +711,8 @@ def simulate(vehicle: VehicleDescription, settings: RunSettings, slot_forces: np
         return _time_loop(state, steps_h, every, settings.stable_step(), INTEGRATORS.index(settings.integrator),
                           samples, run.model, run_data, schedule, settings.settling_time, settings.wheel_lift_limit,
                           settings.flange_climb_limit, table_reach(run.table), compiled.wheelset_dof, rec_y, rec_dy,
-                          rec_contact, rec_forces, model, control_data(model, control), per_control, rec_control)
+                          rec_contact, rec_forces, model, control_data(model, control), control_at, control_place,
+                          sensed, rec_control)
 
     loop(y.copy(), h, 0)  # compile (or load from the cache) outside the timing
     start = time.perf_counter()

@@ -3,12 +3,15 @@
 fastest of three runs of the time loop:
 
     passive            the car's own dampers at the automatic step (0.625 ms)
-    passive, 0.5 ms    the same at the controlled runs' step (a whole number of steps per 1 kHz sample)
-    passive-low (MR)   the MR damper held at its lowest current: the Bouc–Wen damper in the rhs, no control
+    passive-low (MR)   the MR damper held at its lowest current: the Bouc–Wen damper in the rhs and the
+                       controller's 1 kHz samples without the inverse model (more steps: at 0 A the
+                       hysteresis relaxes fast enough to split some, core.sim.run)
     SH-ADD MR          the benchmark's controlled case: controller, inverse model, coil lag, Bouc–Wen
+    SH-ADD MR 400 Hz   the same controller sampling at 400 Hz (the inverse model's I(k−1) one sample
+                       back is then off its training; only the cost is of interest here)
 
-The ratios between consecutive lines split ``controlled_overhead`` into the step, the MR damper and the
-controller with its inverse model.
+From the two SH-ADD lines: the cost of one controller sample (four slots) and the part of the
+overhead that does not scale with the sampling rate.
 
 Run: python tests/benchmarks/bench_control_overhead.py
 """
@@ -19,6 +22,7 @@ import dataclasses
 
 from core.contact import build_contact_table
 from core.control import ControlSettings
+from core.control.defaults import default_inverse
 from core.sim.run import Controller, RunSettings, simulate
 from core.sim.track_support import TrackSupport
 from core.vehicle import VehicleDescription
@@ -29,21 +33,28 @@ def main() -> None:
     base = RunSettings(speed=300 / 3.6, duration=20.0, settling_time=2.0, track_support=TrackSupport.rigid())
     table = build_contact_table(car.wheel_rail)
     delays = dict(tau1=0.02, tau2=0.01)
-    cases = (("passive", base, None),
-             ("passive, 0.5 ms", dataclasses.replace(base, dt=0.0005), None),
-             ("passive-low (MR)", base, Controller(ControlSettings(strategy="passive-low", damper="mr"))),
-             ("SH-ADD MR", base, Controller(ControlSettings(strategy="sh-add", damper="mr", **delays))))
-    times = {}
-    for name, settings, controller in cases:
-        simulate(car, settings, table=table, controller=controller)  # compile or load the kernels
-        runs = [simulate(car, settings, table=table, controller=controller) for _ in range(3)]
-        times[name] = min(r.wall_time_s for r in runs)
-        print(f"{name:18s} {times[name]:.4f} s  {runs[0].steps} steps  ×{times[name] / times['passive']:.2f}  "
-              f"{runs[0].status}" + (f" at {runs[0].event_time:.2f} s" if runs[0].status != "ok" else ""))
-    print(f"step ×{times['passive, 0.5 ms'] / times['passive']:.2f}, MR damper "
-          f"×{times['passive-low (MR)'] / times['passive, 0.5 ms']:.2f}, controller and inverse "
-          f"×{times['SH-ADD MR'] / times['passive-low (MR)']:.2f}: controlled_overhead "
-          f"{times['SH-ADD MR'] / times['passive']:.2f}")
+    slow = dataclasses.replace(default_inverse(1000.0), sample_rate=400.0)
+    cases = (("passive", None),
+             ("passive-low (MR)", Controller(ControlSettings(strategy="passive-low", damper="mr"))),
+             ("SH-ADD MR", Controller(ControlSettings(strategy="sh-add", damper="mr", **delays))),
+             ("SH-ADD MR 400 Hz", Controller(ControlSettings(strategy="sh-add", damper="mr", rate=400.0, **delays),
+                                             inverse=slow)))
+    times, steps = {name: [] for name, _ in cases}, {}
+    for name, controller in cases:
+        simulate(car, base, table=table, controller=controller)  # compile or load the kernels
+    for _ in range(7):  # interleaved, the fastest of seven each: a shared machine's noise hits all alike
+        for name, controller in cases:
+            run = simulate(car, base, table=table, controller=controller)
+            times[name].append(run.wall_time_s)
+            steps[name] = (run.steps, run.status)
+    best = {name: min(t) for name, t in times.items()}
+    for name, _ in cases:
+        print(f"{name:18s} {best[name]:.4f} s  {steps[name][0]} steps  ×{best[name] / best['passive']:.2f}  "
+              f"{steps[name][1]}")
+    per_sample = (best["SH-ADD MR"] - best["SH-ADD MR 400 Hz"]) / (base.duration * (1000.0 - 400.0))
+    fixed = best["SH-ADD MR"] - base.duration * 1000.0 * per_sample
+    print(f"one controller sample {per_sample * 1e6:.2f} µs; without the samples ×{fixed / best['passive']:.2f}; "
+          f"controlled_overhead {best['SH-ADD MR'] / best['passive']:.2f}")
 
 
 if __name__ == "__main__":

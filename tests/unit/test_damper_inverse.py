@@ -40,22 +40,29 @@ def test_kernel_matches_numpy_forward_pass_and_clips():
     assert got.min() == 0.0 and got.max() == 2.5          # the output std makes it hit both limits
 
 
-def test_the_kernels_tanh_is_libms_to_a_few_ulp():
-    # second method: math.tanh (libm) on a dense grid across the whole range an activation meets, its
-    # extremes (where e^{2|x|} overflows) and zero; the error is absolute, a few units of the last place of 1
+def test_the_kernels_tanh_is_libms_to_1e_14():
+    # second method: math.tanh (libm) on a dense grid across the whole range an activation meets, near
+    # zero on a log scale, beyond the clamp and at zero. The error is absolute (what a network's output
+    # feels): the kernel's six squarings multiply e^{2|x|/64}'s rounding by 64, measured 6.0e-15 at most
     import math
 
     from numba import njit
 
-    from core.damper.inverse import _tanh
+    from core.damper.inverse import _activate, _tanh
 
     kernel = njit(lambda x: _tanh(x))
-    xs = np.concatenate([np.linspace(-40.0, 40.0, 200001), [0.0, -0.0, 1e-300, -1e-300, 400.0, -400.0, 1e308]])
+    tiny = np.geomspace(1e-300, 1.0, 3001)
+    xs = np.concatenate([np.linspace(-40.0, 40.0, 200001), tiny, -tiny, [0.0, -0.0, 400.0, -400.0, 1e308]])
     got = np.array([kernel(float(x)) for x in xs])
     want = np.array([math.tanh(float(x)) for x in xs])
-    assert np.abs(got - want).max() <= 4 * np.finfo(float).eps
-    assert kernel(400.0) == 1.0 and kernel(-400.0) == -1.0 and kernel(0.0) == 0.0
+    assert np.abs(got - want).max() <= 1e-14
+    assert kernel(20.5) == 1.0 and kernel(400.0) == 1.0 and kernel(-400.0) == -1.0 and kernel(0.0) == 0.0
     assert math.isnan(kernel(math.nan))
+    # the vectorised loop gives every value exactly as the scalar function, wherever it sits in the loop
+    values = xs[:1001].copy()
+    _activate(values, 3, 1000)
+    np.testing.assert_array_equal(values[3:1000], got[3:1000])
+    np.testing.assert_array_equal(values[:3], xs[:3])
 
 
 def test_bad_models_are_refused():

@@ -66,7 +66,7 @@ def test_the_mr_loop_by_both_schemes_matches_a_fine_step_reference(car, table):
     # against RK4 at 0.05 ms (the controller's samples and the hysteresis z integrated with the bodies).
     # A switching controller makes nearby trajectories part (its decisions flip where a signal crosses
     # zero), so the check is on means over the run: the rms of the car body's floor acceleration and of
-    # the damper forces (measured: within 0.7 % and 0.4 %); held at a constant current the same loop
+    # the damper forces (measured: Verlet within 0.6 % and 1.4 %, RK4 0.4 % and 0.2 %); held at a constant current the same loop
     # converges pointwise at second order with either scheme (test below).
     def statistics(result):
         rows = [result.element_names.index(name) for name in result.slot_names]
@@ -177,3 +177,84 @@ def test_a_held_current_needs_no_inverse_model_at_any_controller_rate(car, table
     assert held.status == "ok" and np.all(_column(held, "applied") == 2.5)
     with pytest.raises(InputError, match="no inverse model is shipped for a controller at 400 Hz"):
         _controlled(car, table, _settings(duration=2.0), strategy="sh", rate=400.0)
+
+
+def test_the_controller_samples_fall_where_its_clock_puts_them():
+    # 8 steps of 0.625 ms per 5 ms output interval, 5 samples of 1 ms: sample j at j·8/5 steps, so in
+    # steps 2, 4, 5, 7, 8 (1-based) at 0.6, 0.2, 0.8, 0.4 and 1 of the step; a step that divides the
+    # interval puts every sample at a step's end
+    from core.sim.run import control_schedule
+
+    sample, place = control_schedule(8, 5)
+    np.testing.assert_array_equal(sample, [0, 1, 0, 2, 3, 0, 4, 5])
+    np.testing.assert_allclose(place, [0, 0.6, 0, 0.2, 0.8, 0, 0.4, 1.0], rtol=0, atol=1e-15)
+    sample, place = control_schedule(10, 5)
+    np.testing.assert_array_equal(sample, [0, 1, 0, 2, 0, 3, 0, 4, 0, 5])
+    assert np.all(place[1::2] == 1.0)
+    with pytest.raises(ValueError):
+        control_schedule(4, 5)
+    # no step is longer than the controller's interval, so a step never holds two samples
+    assert RunSettings(dt=2e-3).step(1000.0) == (pytest.approx(1e-3), 5)
+    assert _settings().step(1000.0) == (pytest.approx(6.25e-4), 8)
+
+
+def test_a_sample_inside_a_step_reads_the_hermite_interpolant():
+    # closed form: positions a cubic in time with their velocities (states themselves) exact at both
+    # ends, every other state a cubic with its exact derivative: the interpolant is the cubic itself;
+    # the derivative (linear) is exact for a linear derivative
+    from core.sim.run import _state_between
+
+    n, h = 2, 0.01
+    def q(t): return np.array([1 + 2 * t - 3 * t ** 2 + 5 * t ** 3, -t ** 3 + 0.5 * t])
+    def dq(t): return np.array([2 - 6 * t + 15 * t ** 2, -3 * t ** 2 + 0.5])
+    def z(t): return 0.3 - t + 4 * t ** 3
+    def dz(t): return -1 + 12 * t ** 2
+    def state(t): return np.concatenate([q(t), dq(t), [z(t)]])
+    def rate(t): return np.concatenate([dq(t), 7.0 * np.ones(2), [dz(t)]])  # accelerations: a placeholder
+    t0, w = 0.2, 0.37
+    y_at, d_at = np.zeros(5), np.zeros(5)
+    _state_between(state(t0), rate(t0), state(t0 + h), rate(t0 + h), w, h, n, np.array([0, 1, 4]), y_at, d_at)
+    np.testing.assert_allclose(y_at[[0, 1, 4]], state(t0 + w * h)[[0, 1, 4]], rtol=0, atol=1e-14)
+    assert y_at[2] == y_at[3] == 0.0  # states not asked for are left alone
+    # the velocities: Hermite with the accelerations, exact for a cubic velocity (a = 6t here)
+    vel = np.array([0, 0, 1 + t0 ** 3, 1 + (t0 + h) ** 3, 0])
+    acc = np.array([0, 0, 3 * t0 ** 2, 3 * (t0 + h) ** 2, 0])
+    _state_between(vel, np.zeros(5) + acc, vel, acc, 0.0, h, 1, np.array([2]), y_at, d_at)
+    assert y_at[2] == vel[2]  # w = 0: the step's start exactly
+
+
+def test_mid_step_samples_agree_with_samples_at_step_ends(car, table):
+    # second computation of the same loop: at the automatic step (0.625 ms) the 1 kHz samples fall
+    # inside steps (interpolated sensors, commands from the step's end: 0–0.625 ms of latency); at
+    # 0.5 ms every sample is a step's end. SH-ADD on the MR damper, τ1 = 20, τ2 = 10 ms: the rms floor
+    # acceleration and damper force agree as a switching loop's runs can (measured 0.02 % and 0.1 %)
+    def statistics(result):
+        rows = [result.element_names.index(name) for name in result.slot_names]
+        late = result.t > 1.0
+        return np.array([np.sqrt(np.mean(result.body_acceleration[late, 0, 1] ** 2)),
+                         np.sqrt(np.mean(result.element_forces[late][:, rows, 1] ** 2))])
+
+    inside = _controlled(car, table, strategy="sh-add", tau1=0.02, tau2=0.01)
+    at_ends = _controlled(car, table, _settings(dt=5e-4), strategy="sh-add", tau1=0.02, tau2=0.01)
+    assert inside.status == at_ends.status == "ok"
+    np.testing.assert_allclose(statistics(inside), statistics(at_ends), rtol=0.02)
+
+
+def test_the_sensed_states_are_all_the_sensors_read(car, table):
+    # the sensors on a state where only ``sensed_states`` were filled in read what they read on the
+    # whole state (the rest poisoned with NaN): a sample inside a step interpolates just those
+    from core.sim.equations import N_SLOT_SENSORS, rhs, slot_sensors
+    from core.sim.run import prepare_run, sensed_states
+
+    run = prepare_run(car, _settings(), table, "mr")
+    y = run.y0 + np.random.default_rng(3).normal(scale=1e-4, size=run.y0.size)
+    dy = np.zeros_like(y)
+    rhs(0.0, y, dy, run.model, run.inputs)
+    which = sensed_states(run.compiled)
+    y_part, dy_part = np.full_like(y, np.nan), np.full_like(dy, np.nan)
+    y_part[which], dy_part[which] = y[which], dy[which]
+    body_end = run.compiled.slot_body_end.astype(np.int64)
+    whole, part = np.zeros((4, N_SLOT_SENSORS)), np.zeros((4, N_SLOT_SENSORS))
+    slot_sensors(y, dy, run.model, run.inputs, body_end, whole)
+    slot_sensors(y_part, dy_part, run.model, run.inputs, body_end, part)
+    np.testing.assert_array_equal(part, whole)
