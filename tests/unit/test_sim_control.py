@@ -199,28 +199,24 @@ def test_the_controller_samples_fall_where_its_clock_puts_them():
 
 
 def test_a_sample_inside_a_step_reads_the_hermite_interpolant():
-    # closed form: positions a cubic in time with their velocities (states themselves) exact at both
-    # ends, every other state a cubic with its exact derivative: the interpolant is the cubic itself;
-    # the derivative (linear) is exact for a linear derivative
+    # closed form: a DOF's position and velocity cubics in time (its position's rate the velocity, a
+    # state; its velocity's the acceleration, from the derivative) and a first-order state z a cubic
+    # with its derivative: the Hermite interpolant is each cubic itself; the derivative, interpolated
+    # linearly, is exact where it is linear (the position's rate is the velocity, here quadratic: not
+    # checked there)
     from core.sim.run import _state_between
 
-    n, h = 2, 0.01
-    def q(t): return np.array([1 + 2 * t - 3 * t ** 2 + 5 * t ** 3, -t ** 3 + 0.5 * t])
-    def dq(t): return np.array([2 - 6 * t + 15 * t ** 2, -3 * t ** 2 + 0.5])
-    def z(t): return 0.3 - t + 4 * t ** 3
-    def dz(t): return -1 + 12 * t ** 2
-    def state(t): return np.concatenate([q(t), dq(t), [z(t)]])
-    def rate(t): return np.concatenate([dq(t), 7.0 * np.ones(2), [dz(t)]])  # accelerations: a placeholder
-    t0, w = 0.2, 0.37
-    y_at, d_at = np.zeros(5), np.zeros(5)
-    _state_between(state(t0), rate(t0), state(t0 + h), rate(t0 + h), w, h, n, np.array([0, 1, 4]), y_at, d_at)
-    np.testing.assert_allclose(y_at[[0, 1, 4]], state(t0 + w * h)[[0, 1, 4]], rtol=0, atol=1e-14)
-    assert y_at[2] == y_at[3] == 0.0  # states not asked for are left alone
-    # the velocities: Hermite with the accelerations, exact for a cubic velocity (a = 6t here)
-    vel = np.array([0, 0, 1 + t0 ** 3, 1 + (t0 + h) ** 3, 0])
-    acc = np.array([0, 0, 3 * t0 ** 2, 3 * (t0 + h) ** 2, 0])
-    _state_between(vel, np.zeros(5) + acc, vel, acc, 0.0, h, 1, np.array([2]), y_at, d_at)
-    assert y_at[2] == vel[2]  # w = 0: the step's start exactly
+    n, h, t0, w = 1, 0.01, 0.2, 0.37
+    def state(t): return np.array([1 + 2 * t - 3 * t ** 2 + 5 * t ** 3, 2 - 6 * t + 15 * t ** 2 + 0 * t ** 3,
+                                   0.3 - t + 4 * t ** 3, 9.0])
+    def rate(t): return np.array([2 - 6 * t + 15 * t ** 2, -6 + 30 * t, -1 + 12 * t ** 2, 0.0])
+    y_at, d_at = np.zeros(4), np.zeros(4)
+    _state_between(state(t0), rate(t0), state(t0 + h), rate(t0 + h), w, h, n, np.array([0, 1, 2]), y_at, d_at)
+    np.testing.assert_allclose(y_at[:3], state(t0 + w * h)[:3], rtol=0, atol=1e-14)
+    assert d_at[1] == pytest.approx(rate(t0 + w * h)[1], abs=1e-13)  # the acceleration, linear in t
+    assert y_at[3] == 0.0 and d_at[3] == 0.0  # a state not asked for is left alone
+    _state_between(state(t0), rate(t0), state(t0 + h), rate(t0 + h), 1.0, h, n, np.array([0, 1, 2]), y_at, d_at)
+    np.testing.assert_array_equal(y_at[:3], state(t0 + h)[:3])  # at the step's end: its end exactly
 
 
 def test_mid_step_samples_agree_with_samples_at_step_ends(car, table):
