@@ -125,7 +125,7 @@ def inverse_current(x, v, force, u_prev, net):
     """The control I_k [A or V] for displacement x [m], velocity v [m/s], force [N], I_(k−1)."""
     out = np.empty(1)
     inverse_currents_into(np.full(1, x), np.full(1, v), np.full(1, force), np.full(1, u_prev), net,
-                          np.empty(int(net[1] + net[2])), out)
+                          np.empty(work_size(net, 1)), out)
     return out[0]
 
 
@@ -182,7 +182,8 @@ def _activate(values, start, stop):
         values[i] = _tanh(values[i])
 
 
-def work_size(net: np.ndarray, n: int) -> int:
+@njit(cache=True, nogil=True)
+def work_size(net, n):
     """Length of the scratch ``inverse_currents_into`` needs for n inputs at once (h1 + h2 per input)."""
     return int(net[1] + net[2]) * n
 
@@ -230,7 +231,7 @@ def inverse_currents_into(x, v, force, u_prev, net, work, out):
 @njit(cache=True, nogil=True)
 def _predict(net, x, v, force, u_prev):
     out = np.empty(x.shape[0])
-    inverse_currents_into(x, v, force, u_prev, net, np.empty(int(net[1] + net[2]) * x.shape[0]), out)
+    inverse_currents_into(x, v, force, u_prev, net, np.empty(work_size(net, x.shape[0])), out)
     return out
 
 

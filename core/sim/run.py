@@ -416,10 +416,10 @@ def _outside_table(contact, reach):
     return False
 
 
-def sensed_states(compiled) -> np.ndarray:
-    """The states the slots' sensors read (core.sim.equations.slot_sensors), sorted: the position and
-    velocity of every DOF of the slots' nodes (translations and rotations) and each slot's own state."""
-    model = model_arrays(compiled)
+def sensed_states(model) -> np.ndarray:
+    """The states the slots' sensors read (core.sim.equations.slot_sensors) in the VehicleModel
+    ``model``, sorted: the position and velocity of every DOF of the slots' nodes (translations and
+    rotations) and each slot's own state."""
     n = model.mass.shape[0]
     nodes = np.unique(model.slot_nodes)
     dofs = np.unique(np.concatenate([model.node_t[nodes].ravel(), model.node_r[nodes].ravel()]))
@@ -695,7 +695,7 @@ def simulate(vehicle: VehicleDescription, settings: RunSettings, slot_forces: np
     model = compile_control(control, damper, inverse, compiled.slot_body_end)
     per_output = int(round(control.rate / settings.output_rate)) if control is not None else 1
     control_at, control_place = control_schedule(every, per_output)
-    sensed = sensed_states(compiled)
+    sensed = sensed_states(run.model)
     if device == "mr":
         inputs.slot_held[:] = held_at_rest(model, n_slots)
     y = run.y0.copy()

@@ -246,7 +246,7 @@ def test_the_sensed_states_are_all_the_sensors_read(car, table):
     y = run.y0 + np.random.default_rng(3).normal(scale=1e-4, size=run.y0.size)
     dy = np.zeros_like(y)
     rhs(0.0, y, dy, run.model, run.inputs)
-    which = sensed_states(run.compiled)
+    which = sensed_states(run.model)
     y_part, dy_part = np.full_like(y, np.nan), np.full_like(dy, np.nan)
     y_part[which], dy_part[which] = y[which], dy[which]
     body_end = run.compiled.slot_body_end.astype(np.int64)
