@@ -7,7 +7,8 @@ study engine's throughput.
 The case: the CRH380A-type car at 300 km/h on German low-disturbance track, 20 s (2 s with
 ``--quick``), on rigid rails — the configuration of the ride studies (ride index vs speed, the
 delay sweeps): their ride index is that of the flexible track within 0.2 %, at a quarter of the cost.
-Timed, compilation excluded, one core:
+Timed, compilation excluded, one core; each engine timing is the fastest of ENGINE_REPEATS (5) runs,
+interleaved, so that a shared machine's slow moments neither hit one case alone nor enter a ratio:
 
 - the engine: its fixed-step time loop compiled into one numba call, with its default scheme
   (velocity Verlet, core.sim.run); ``engine_rk4_s`` the same with RK4;
@@ -57,6 +58,8 @@ FULL_DURATION = 20.0   # [s] the issue's benchmark case
 QUICK_DURATION = 2.0   # [s] a smoke run of the same case
 BENCH_CONTROL = ControlSettings(strategy="sh-add", damper="mr", tau1=0.02, tau2=0.01)
 """The controlled case of the issue's benchmark."""
+ENGINE_REPEATS = 5
+"""Each engine case is timed as the fastest of this many interleaved runs (the first loads the kernels)."""
 
 
 def register(subparsers) -> None:
@@ -85,11 +88,18 @@ def run_bench(args) -> int:
     settings = RunSettings(speed=300 / 3.6, duration=duration, settling_time=min(2.0, duration / 2),
                            track_support=TrackSupport.rigid())
     table = build_contact_table(vehicle.wheel_rail)
-    engine = simulate(vehicle, settings, table=table)
-    engine_rk4 = simulate(vehicle, dataclasses.replace(settings, integrator="rk4"), table=table)
-    flexible = simulate(vehicle, RunSettings(speed=settings.speed, duration=duration,
-                                             settling_time=settings.settling_time), table=table)
-    controlled = simulate(vehicle, settings, table=table, controller=Controller(BENCH_CONTROL))
+    cases = {"engine": dict(settings=settings),
+             "rk4": dict(settings=dataclasses.replace(settings, integrator="rk4")),
+             "flexible": dict(settings=RunSettings(speed=settings.speed, duration=duration,
+                                                   settling_time=settings.settling_time)),
+             "controlled": dict(settings=settings, controller=Controller(BENCH_CONTROL))}
+    best = {}
+    for _ in range(ENGINE_REPEATS):  # interleaved: a shared machine's slow moments hit every case alike
+        for name, case in cases.items():
+            run = simulate(vehicle, case["settings"], table=table, controller=case.get("controller"))
+            if name not in best or run.wall_time_s < best[name].wall_time_s:
+                best[name] = run
+    engine, engine_rk4, flexible, controlled = best["engine"], best["rk4"], best["flexible"], best["controlled"]
     dof = engine.dof_names.index("wheelset_1.y")
 
     def difference(t_ref, y_ref):
@@ -111,7 +121,7 @@ def run_bench(args) -> int:
                 "scipy_method": "RK45, rtol 1e-3, atol 1e-6 (solve_ivp's defaults)",
                 "scipy_numba_rhs_s": scipy_numba_s, "speedup_over_scipy_numba_rhs": scipy_numba_s / engine.wall_time_s,
                 "engine_flexible_s": flexible.wall_time_s, "realtime_factor_flexible": flexible.realtime_factor,
-                "engine_controlled_s": controlled.wall_time_s,
+                "engine_controlled_s": controlled.wall_time_s, "engine_repeats": ENGINE_REPEATS,
                 "controlled_overhead": controlled.wall_time_s / engine.wall_time_s,
                 "controlled_case": "SH-ADD (adaptive alpha), MR damper with inverse model, tau1 20 ms, tau2 10 ms, 1 kHz",
                 "controlled_step_s": settings.step(BENCH_CONTROL.rate)[0], "controlled_status": controlled.status,

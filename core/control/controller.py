@@ -33,8 +33,8 @@ from numba import njit
 from core.control.description import RMS_UNITS, STRATEGIES, ControlSettings
 from core.control.laws import PASSIVE_HIGH, PASSIVE_LOW, SH_ADD, switching_damping
 from core.damper.bouc_wen import BoucWenDamper, P_UMAX, P_UMIN, coil_control_step, compile_damper
-from core.damper.held import N_HELD, held_coefficients
-from core.damper.inverse import InverseModel, compile_inverse, inverse_currents_into, work_size
+from core.damper.held import N_HELD, held_coefficients, relaxation_table
+from core.damper.inverse import InverseModel, compile_inverse, inverse_currents_into, no_inverse, scratch
 from core.errors import InputError
 
 CONTROL_SIGNALS = ("v_body_seen", "v_frame_seen", "a_body_seen", "desired_force", "command", "applied", "alpha",
@@ -48,21 +48,24 @@ _SENSE = 6  # core.sim.equations.N_SLOT_SENSORS (v_body, v_frame, a_body, x, v, 
 
 ControlModel = namedtuple("ControlModel", (
     "enabled", "strategy", "mr", "c_min", "c_max", "n1", "n2", "interval", "adaptive", "alpha_fixed",
-    "alpha_slope", "alpha_offset", "alpha_min", "rms_per_unit", "gain", "body_end", "damper", "inverse"))
+    "alpha_slope", "alpha_offset", "alpha_min", "rms_per_unit", "gain", "body_end", "damper", "relaxation",
+    "inverse"))
 """The controller as the kernels read it (``compile_control``); constant during a run. enabled 0 for
 a passive run; strategy: index in STRATEGIES; mr 1 for the MR realisation; n1, n2 the delays in samples;
 interval [s] the controller's sampling interval; adaptive 1 for eq. (15); rms_per_unit the
 acceleration unit of eq. (15) in m/s²; gain k_e; body_end (n_slots,) 1 where a slot's end b is on the
-car body; damper: core.damper.bouc_wen.compile_damper; inverse: compile_inverse."""
+car body; damper: core.damper.bouc_wen.compile_damper, relaxation its core.damper.held.relaxation_table;
+inverse: core.damper.inverse.compile_inverse."""
 
-ControlData = namedtuple("ControlData", ("seen", "commands", "window", "window_sum", "previous", "current",
-                                         "held", "signals", "asked", "work"))
+ControlData = namedtuple("ControlData", ("seen", "commands", "window", "window_sum", "current", "held", "signals",
+                                         "asked", "answer", "work"))
 """The controller's run data (``control_data``): seen (n1 + 1, n_slots, 6) the collection delay line,
 commands (n2 + 1, n_slots) the execution delay line, window (w, n_slots) the squared accelerations of
-α's RMS window and window_sum (n_slots,) their sum, previous (n_slots,) I_(k−1), current (n_slots,)
-the coil's current, held (n_slots,) the current the slots' coefficients were last evaluated at, signals (n_slots, N_CONTROL_SIGNALS) the last sample's CONTROL_SIGNALS, asked (4, n_slots) the
-inverse model's inputs (x, v, F_in) and its answers for the slots of a sample, work the inverse
-model's scratch (core.damper.inverse.work_size)."""
+α's RMS window and window_sum (n_slots,) their sum, current (n_slots,) the coil's current, held
+(n_slots,) the current the slots' coefficients were last evaluated at, signals (n_slots,
+N_CONTROL_SIGNALS) the last sample's CONTROL_SIGNALS, asked (4, n_slots) the inverse model's inputs
+(x, v, F_in, I_(k−1): its last row is the previous sample's commands), answer (n_slots,) its
+currents, work its scratch (core.damper.inverse.scratch)."""
 
 
 def compile_control(settings: ControlSettings | None, damper: BoucWenDamper, inverse: InverseModel | None,
@@ -85,12 +88,12 @@ def compile_control(settings: ControlSettings | None, damper: BoucWenDamper, inv
                              f"{settings.rate:g} Hz: its I(k-1) input is one sample back, so train it at the controller's "
                              f"rate (semirail damper train-inverse --fs {settings.rate:g})")
     n1, n2 = settings.delay_samples()
-    net = compile_inverse(inverse) if needs_inverse else np.zeros(0)
+    net = compile_inverse(inverse) if needs_inverse else no_inverse()
     return ControlModel(enabled, STRATEGIES.index(settings.strategy), int(mr), float(settings.c_min),
                         float(settings.c_max), n1, n2, 1.0 / settings.rate, int(settings.alpha == "adaptive"),
                         settings.fixed_alpha(), float(settings.alpha_slope), float(settings.alpha_offset),
                         float(settings.alpha_min), RMS_UNITS[settings.rms_unit], float(settings.feedback_gain),
-                        body_end, compile_damper(damper), net)
+                        body_end, compile_damper(damper), relaxation_table(damper), net)
 
 
 def control_data(model: ControlModel, settings: ControlSettings | None) -> ControlData:
@@ -98,13 +101,15 @@ def control_data(model: ControlModel, settings: ControlSettings | None) -> Contr
     n_slots = model.body_end.size
     window = int(round(settings.rms_window * settings.rate)) if settings is not None and model.adaptive else 1
     rest = model.damper[P_UMIN] if model.mr else 0.0
+    asked = np.zeros((4, n_slots))
+    asked[3] = rest
     return ControlData(np.zeros((model.n1 + 1, n_slots, _SENSE)), np.full((model.n2 + 1, n_slots), rest),
                        np.zeros((max(window, 1), n_slots)), np.zeros(n_slots), np.full(n_slots, rest),
-                       np.full(n_slots, rest), np.full(n_slots, rest), np.zeros((n_slots, N_CONTROL_SIGNALS)),
-                       np.zeros((4, n_slots)), np.zeros(work_size(model.inverse, n_slots) if model.inverse.size else 1))
+                       np.full(n_slots, rest), np.zeros((n_slots, N_CONTROL_SIGNALS)), asked, np.zeros(n_slots),
+                       scratch(model.inverse, n_slots))
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, error_model="numpy")
 def control_sample(k, model, data, sensors, slot_command, slot_held):
     """Controller sample k: read ``sensors`` (n_slots, 6), update ``data``, write the held commands
     (slot_command (n_slots,) for "ideal", slot_held (n_slots, N_HELD) for "mr"). Module docstring."""
@@ -139,7 +144,7 @@ def control_sample(k, model, data, sensors, slot_command, slot_held):
         asked[2, i] = desired + model.gain * (desired - sensors[i, 5])
     # 3. the commands: the inverse model for every slot at once (its activations in vector lanes)
     if switching:
-        inverse_currents_into(asked[0], asked[1], asked[2], data.previous, model.inverse, data.work, asked[3])
+        inverse_currents_into(asked, model.inverse, data.work, data.answer)
     for i in range(n_slots):
         if model.mr == 0:
             command = signals[i, 3]
@@ -148,8 +153,8 @@ def control_sample(k, model, data, sensors, slot_command, slot_held):
         elif model.strategy == PASSIVE_HIGH:
             command = damper[P_UMAX]
         else:
-            command = min(max(asked[3, i], damper[P_UMIN]), damper[P_UMAX])
-        data.previous[i] = command
+            command = min(max(data.answer[i], damper[P_UMIN]), damper[P_UMAX])
+        asked[3, i] = command  # I_(k−1) of the next sample
         # 4. execution delay
         commands[k % lines2, i] = command
         applied = commands[(k + 1) % lines2, i]
@@ -160,7 +165,7 @@ def control_sample(k, model, data, sensors, slot_command, slot_held):
             middle = coil_control_step(data.current[i], applied, 0.5 * model.interval, damper)
             data.current[i] = coil_control_step(data.current[i], applied, model.interval, damper)
             if middle != data.held[i]:  # the laws in the current only when it changed (often saturated)
-                held_coefficients(middle, damper, slot_held[i])
+                held_coefficients(middle, damper, model.relaxation, slot_held, i)
                 data.held[i] = middle
             applied = middle
         signals[i, 4], signals[i, 5] = command, applied
@@ -171,5 +176,5 @@ def held_at_rest(model: ControlModel, n_slots: int) -> np.ndarray:
     sample acts)."""
     held = np.zeros((n_slots, N_HELD))
     for i in range(n_slots):
-        held_coefficients(model.damper[P_UMIN], model.damper, held[i])
+        held_coefficients(model.damper[P_UMIN], model.damper, model.relaxation, held, i)
     return held

@@ -161,13 +161,13 @@ def compile_damper(desc: BoucWenDamper) -> np.ndarray:
     return np.concatenate([header, *blocks])
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def clip_control(u, params):
     """``u`` clipped to the damper's control range."""
     return min(max(u, params[P_UMIN]), params[P_UMAX])
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def _law(params, index, u):
     return law_value(params, int(params[P_LAWS + index]), u)
 

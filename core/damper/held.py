@@ -9,38 +9,91 @@ dz/dx is dimensionless, so the model's length unit enters only through |z·scale
 
 from __future__ import annotations
 
+import numpy as np
 from numba import njit
 
-from core.damper.bouc_wen import P_F0, P_LENGTH_SCALE, _law, clip_control
+from core.damper.bouc_wen import P_F0, P_LENGTH_SCALE, P_UMAX, P_UMIN, BoucWenDamper, _law, clip_control, compile_damper
 
 HELD_COLUMNS = ("c0", "k0", "k0_x0", "alpha", "f0", "gamma", "beta", "A", "n", "scale", "relax_loading",
                 "relax_unloading")
 """One row per damper: c0 [N s/m], k0 [N/m], k0·x0 [N], α [N/m], f0 [N] in SI; γ, β [unit^-n], A [-], n [-]
 as the laws give them in the model's units; scale = model length units per metre; the relaxation rate
 of z onto its branch per unit stroke velocity [1/m] (``held_force_and_rate``) when v·z > 0 and when
-v·z ≤ 0."""
+v·z ≤ 0, as bounded over the control's cell (``relaxation_table``)."""
 N_HELD = len(HELD_COLUMNS)
+RELAXATION_CELLS = 64
+_CELL_SAMPLES = 8
 
 
 @njit(cache=True, nogil=True)
-def held_coefficients(I, params, row):
-    """Fill ``row`` (N_HELD,) with the coefficients of eqs. (16)–(17) at control I (clipped);
-    params: core.damper.bouc_wen.compile_damper."""
+def held_coefficients(I, params, relaxation, held, i):
+    """Fill row i of ``held`` (n, N_HELD) with the coefficients of eqs. (16)–(17) at control I
+    (clipped); params: core.damper.bouc_wen.compile_damper, relaxation: its ``relaxation_table``.
+    (A row index, not a row: a row view would cost the time loop a reference count at every
+    controller sample.)
+
+    The relaxation rates only size the integrator's substeps (core.sim.run), so they are the table's
+    largest over the control's cell instead of the rate at I itself: two powers fewer per damper and
+    sample (a third of this function's time), at the price of a rate up to a cell's variation high."""
     u = clip_control(I, params)
     s = params[P_LENGTH_SCALE]
-    row[0] = _law(params, 1, u) * s
-    row[1] = _law(params, 2, u) * s
-    row[2] = _law(params, 2, u) * _law(params, 7, u)
-    row[3] = _law(params, 0, u) * s
-    row[4] = params[P_F0]
-    row[5], row[6] = _law(params, 3, u), _law(params, 4, u)
-    row[7], row[8] = _law(params, 5, u), _law(params, 6, u)
-    row[9] = s
-    row[10] = _relaxation(row[6] + row[5], row[7], row[8], s)
-    row[11] = _relaxation(row[6] - row[5], row[7], row[8], s)
+    held[i, 0] = _law(params, 1, u) * s
+    k0 = _law(params, 2, u)
+    held[i, 1] = k0 * s
+    held[i, 2] = k0 * _law(params, 7, u)
+    held[i, 3] = _law(params, 0, u) * s
+    held[i, 4] = params[P_F0]
+    held[i, 5], held[i, 6] = _law(params, 3, u), _law(params, 4, u)
+    held[i, 7], held[i, 8] = _law(params, 5, u), _law(params, 6, u)
+    held[i, 9] = s
+    cell = _cell(u, params)
+    held[i, 10], held[i, 11] = relaxation[0, cell], relaxation[1, cell]
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _cell(u, params):
+    """The cell of ``relaxation_table`` that holds control u (the range in RELAXATION_CELLS equal cells)."""
+    low, high = params[P_UMIN], params[P_UMAX]
+    cell = int((u - low) / (high - low) * RELAXATION_CELLS)
+    return min(max(cell, 0), RELAXATION_CELLS - 1)
 
 
 @njit(cache=True, nogil=True)
+def relaxation_rates(I, params):
+    """The relaxation rates per unit stroke velocity [1/m] at control I (clipped), when v·z > 0 and when
+    v·z ≤ 0 (``_relaxation`` with the shapes β + γ and β − γ)."""
+    u = clip_control(I, params)
+    gamma, beta, a, n = _law(params, 3, u), _law(params, 4, u), _law(params, 5, u), _law(params, 6, u)
+    s = params[P_LENGTH_SCALE]
+    return _relaxation(beta + gamma, a, n, s), _relaxation(beta - gamma, a, n, s)
+
+
+def relaxation_table(damper: BoucWenDamper) -> np.ndarray:
+    """(2, RELAXATION_CELLS) [1/m]: for each of RELAXATION_CELLS equal cells of ``damper``'s control
+    range, the largest ``relaxation_rates`` (row 0 loading, row 1 unloading) at its two ends, the
+    _CELL_SAMPLES − 1 points between and the laws' breakpoints in it. The rates are smooth between
+    breakpoints, so that is their largest over the cell to within the sampling (checked on a dense
+    grid in tests/unit/test_damper_held.py)."""
+    params = compile_damper(damper)
+    low, high = damper.control_min, damper.control_max
+    edges = np.linspace(low, high, RELAXATION_CELLS + 1)
+    samples = np.concatenate([np.linspace(edges[:-1], edges[1:], _CELL_SAMPLES + 1).ravel(),
+                              damper.control_samples()])
+    table = np.zeros((2, RELAXATION_CELLS))
+    for u in samples:
+        cell = _cell(float(u), params)
+        for row, rate in enumerate(relaxation_rates(float(u), params)):
+            table[row, cell] = max(table[row, cell], rate)
+    # a sample on the edge between two cells belongs to both
+    for u in edges[1:-1]:
+        rates = relaxation_rates(float(u), params)
+        cell = _cell(float(u), params)
+        for row in range(2):
+            table[row, cell - 1] = max(table[row, cell - 1], rates[row])
+    return table
+
+
+@njit(cache=True, nogil=True, inline="always")
 def _relaxation(shape, a, n, scale):
     """|∂ż/∂z| per unit |v| [1/m] of ż = v·(A − shape·|z·scale|^n) where |z·scale|^n = A/|shape| (for
     shape > 0 the branch ż = 0): n·A/|z_branch| = n·A·scale·(|shape|/A)^(1/n); 0 where A or shape is 0."""
@@ -50,16 +103,16 @@ def _relaxation(shape, a, n, scale):
 
 
 @njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def held_force(x, v, z, row):
+def held_force(x, v, z, held, i):
     """F [N] of eq. (16) alone (``held_force_and_rate``'s first value, without the power its rate needs)."""
-    return row[0] * v + row[1] * x - row[2] + row[3] * z + row[4]
+    return held[i, 0] * v + held[i, 1] * x - held[i, 2] + held[i, 3] * z + held[i, 4]
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def held_force_and_rate(x, v, z, row):
+def held_force_and_rate(x, v, z, held, i):
     """(F [N], dz/dt [m/s], relaxation [1/s]) at displacement x [m], velocity v [m/s], state z [m] with
-    the coefficients ``row`` of ``held_coefficients``: F = c0·v + k0·x − k0·x0 + α·z + f0 (eq. 16) and
-    ż = v·(A − (β + γ·sgn(v·z))·|z·scale|^n) (eq. 17); F > 0 resists extension.
+    the coefficients in row i of ``held`` (``held_coefficients``): F = c0·v + k0·x − k0·x0 + α·z + f0
+    (eq. 16) and ż = v·(A − (β + γ·sgn(v·z))·|z·scale|^n) (eq. 17); F > 0 resists extension.
 
     The relaxation is how fast z is drawn onto its branch at this stroke velocity: |∂ż/∂z| where
     ż = 0, |v|·n·A/|z_branch|, the eigenvalue an explicit scheme must resolve (core.sim.run splits
@@ -67,8 +120,8 @@ def held_force_and_rate(x, v, z, row):
     0 A) ∂ż/∂z is unbounded at z = 0, where the term it belongs to vanishes and limits nothing. At
     2.5 A on the paper's damper it is about 8.5e3 1/s per m/s of stroke velocity.
     """
-    force = held_force(x, v, z, row)
+    force = held_force(x, v, z, held, i)
     loading = v * z > 0.0
     sign = 1.0 if loading else -1.0
-    rate = v * (row[7] - (row[6] + row[5] * sign) * abs(z * row[9]) ** row[8])
-    return force, rate, abs(v) * (row[10] if loading else row[11])
+    rate = v * (held[i, 7] - (held[i, 6] + held[i, 5] * sign) * abs(z * held[i, 9]) ** held[i, 8])
+    return force, rate, abs(v) * (held[i, 10] if loading else held[i, 11])

@@ -19,11 +19,14 @@ teach the clip: a force beyond the reach at the state asks for the nearer
 limit. They lean to the lowest control (70 %) because a semi-active demand
 sits at the passive-off force wherever its sign is not dissipative. The effect
 on the tracking is measured in core.damper.tracking. Inference: the numba
-kernels ``inverse_current`` and ``inverse_currents_into`` (several at once) on the flat array of ``compile_inverse``, without
-allocation.
+kernels ``inverse_current`` and ``inverse_currents_into`` (several at once) on the arrays of
+``compile_inverse``, without allocation.
 
-Flat layout: [n_in, h1, h2, in_mean(n_in), in_std(n_in), out_mean, out_std,
-u_min, u_max, W1 (h1×n_in, row-major), b1, W2 (h2×h1), b2, W3 (h2), b3].
+Compiled form (``InverseNet``): the scalers [in_mean(n_in), in_std(n_in), out_mean, out_std, u_min,
+u_max, b3], the first layer's weights input-major (n_in, h1) and biases, the second layer's
+hidden-major (h1, h2) and biases, the output weights (h2,). Transposed against the training's
+(out × in) matrices so that the loops over a layer's neurons run over contiguous memory, which the
+compiler puts into vector lanes; each neuron's sum still adds its terms in the training's order.
 """
 
 from __future__ import annotations
@@ -31,6 +34,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
+from collections import namedtuple
 from dataclasses import dataclass
 from typing import Callable, Sequence
 
@@ -103,8 +107,8 @@ class InverseModel:
         """I_k for arrays of inputs (SI), clipped to the control range; shape of the inputs."""
         net = compile_inverse(self)
         args = np.broadcast_arrays(*(np.asarray(a, dtype=np.float64) for a in (x, v, force, u_prev)))
-        flat = [np.ascontiguousarray(a).ravel() for a in args]
-        return _predict(net, *flat).reshape(args[0].shape)
+        inputs = np.ascontiguousarray(np.stack([a.ravel() for a in args]))
+        return _predict(net, inputs).reshape(args[0].shape)
 
 
 def n_weights(sizes: Sequence[int]) -> int:
@@ -112,20 +116,34 @@ def n_weights(sizes: Sequence[int]) -> int:
     return sum(sizes[i + 1] * (sizes[i] + 1) for i in range(len(sizes) - 1))
 
 
-def compile_inverse(model: InverseModel) -> np.ndarray:
-    """The flat float64 array ``inverse_current`` reads (layout in the module docstring)."""
-    n_in, h1, h2, _ = model.layer_sizes
-    head = [n_in, h1, h2, *model.input_mean, *model.input_std, model.output_mean, model.output_std,
-            model.control_min, model.control_max]
-    return np.array(head + list(model.weights), dtype=np.float64)
+InverseNet = namedtuple("InverseNet", ("scalers", "w1", "b1", "w2", "b2", "w3"))
+"""The compiled inverse model the kernels read (module docstring, Compiled form)."""
+_MEAN, _STD, _OUT_MEAN, _OUT_STD, _LOW, _HIGH, _B3 = 0, N_INPUTS, 2 * N_INPUTS, 2 * N_INPUTS + 1, \
+    2 * N_INPUTS + 2, 2 * N_INPUTS + 3, 2 * N_INPUTS + 4
+
+
+def compile_inverse(model: InverseModel) -> InverseNet:
+    """The InverseNet of ``model`` (module docstring, Compiled form)."""
+    W1, b1, W2, b2, W3, b3 = _unpack(np.array(model.weights, dtype=np.float64), model.layer_sizes)
+    scalers = np.array([*model.input_mean, *model.input_std, model.output_mean, model.output_std,
+                        model.control_min, model.control_max, b3[0]], dtype=np.float64)
+    return InverseNet(scalers, np.ascontiguousarray(W1.T), b1.copy(), np.ascontiguousarray(W2.T), b2.copy(),
+                      np.ascontiguousarray(W3[0]))
+
+
+def no_inverse() -> InverseNet:
+    """An InverseNet with no neurons, of the same types, for a run that needs no inverse model."""
+    return InverseNet(np.zeros(2 * N_INPUTS + 5), np.zeros((N_INPUTS, 0)), np.zeros(0), np.zeros((0, 0)),
+                      np.zeros(0), np.zeros(0))
 
 
 @njit(cache=True, nogil=True)
 def inverse_current(x, v, force, u_prev, net):
     """The control I_k [A or V] for displacement x [m], velocity v [m/s], force [N], I_(k−1)."""
+    inputs = np.empty((N_INPUTS, 1))
+    inputs[0, 0], inputs[1, 0], inputs[2, 0], inputs[3, 0] = x, v, force, u_prev
     out = np.empty(1)
-    inverse_currents_into(np.full(1, x), np.full(1, v), np.full(1, force), np.full(1, u_prev), net,
-                          np.empty(work_size(net, 1)), out)
+    inverse_currents_into(inputs, net, scratch(net, 1), out)
     return out[0]
 
 
@@ -139,11 +157,11 @@ def _tanh(x):
     """tanh(x) = 1 − 2/(e + 1) with e = e^{2|x|} and the sign of x: e from a Taylor polynomial of
     e^{2|x|/64} (|x| ≤ 20: its argument ≤ 0.625), squared six times. Only multiplications, additions
     and one division, so a loop of them runs in the CPU's vector lanes (libm's exp or tanh is a call,
-    one at a time: the network's 20 activations per slot were a seventh of a controlled run). The six
-    squarings multiply e's rounding error by 64: within 1e-14 of math.tanh, absolute (measured 6e-15,
-    near |x| = 0.1; a network's activation feels absolute errors only, its output current then moves
-    by ~1e-13 A), tests/unit/test_damper_inverse.py. (E ← E·(2 + E) on E = e − 1 keeps 2 ulp, but its
-    longer chain made the network 25 % slower.) ±1 beyond |x| = 20; NaN stays NaN."""
+    one at a time). The six squarings multiply e's rounding error by 64: within 1e-14 of math.tanh,
+    absolute (measured 6e-15, near |x| = 0.1; a network's activation feels absolute errors only, its
+    output current then moves by ~1e-13 A), tests/unit/test_damper_inverse.py. (E ← E·(2 + E) on
+    E = e − 1 keeps 2 ulp, but its longer chain made the network 25 % slower.) ±1 beyond |x| = 20;
+    NaN stays NaN."""
     a = abs(x)
     a = a if not a > _TANH_CLAMP else _TANH_CLAMP
     r = a * (2.0 / 64.0)
@@ -173,65 +191,64 @@ def _tanh(x):
     return magnitude if x >= 0.0 else -magnitude
 
 
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath={"contract"}, inline="always")
+def _activate(work, row, count):
+    """work[row, :count] = tanh of themselves. A loop from 0 over one row, which the compiler puts into
+    vector lanes (a loop from a start known only at run time is not: numba's negative-index handling
+    then hides that the accesses are consecutive). "contract" lets LLVM fuse each multiply and add into
+    one FMA, the same in every lane and in the scalar rest, so a value does not depend on where in the
+    loop it is."""
+    for q in range(count):
+        work[row, q] = _tanh(work[row, q])
+
+
+@njit(cache=True, nogil=True)
+def scratch(net, n):
+    """The scratch ``inverse_currents_into`` needs for n inputs at once: (2, max(h1, h2)·n), one row
+    per hidden layer."""
+    return np.empty((2, max(net.b1.shape[0], net.b2.shape[0]) * n))
+
+
 @njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath={"contract"})
-def _activate(values, start, stop):
-    """values[start:stop] = tanh of themselves: a loop the compiler puts into vector lanes (LLVM does
-    so here only where it may fuse a multiply and an add into one FMA, "contract"; the same in every
-    lane and in the scalar rest, so a value does not depend on where in the loop it is)."""
-    for i in range(start, stop):
-        values[i] = _tanh(values[i])
-
-
-@njit(cache=True, nogil=True)
-def work_size(net, n):
-    """Length of the scratch ``inverse_currents_into`` needs for n inputs at once (h1 + h2 per input)."""
-    return int(net[1] + net[2]) * n
-
-
-@njit(cache=True, nogil=True, error_model="numpy")
-def inverse_currents_into(x, v, force, u_prev, net, work, out):
-    """``inverse_current`` for n inputs at once (arrays (n,): a controlled vehicle run asks for its four
-    slots at each controller sample), into out (n,), with the scratch work (``work_size``): no
-    allocation. Layer by layer, each layer's activations of all n in one run of ``_activate``; every
-    input's sums in the same order as one at a time, so its result does not depend on n."""
-    n_in, h1, h2 = int(net[0]), int(net[1]), int(net[2])
-    scale = 3 + 2 * n_in
-    w1 = scale + 4
-    b1 = w1 + h1 * n_in
-    w2 = b1 + h1
-    b2 = w2 + h2 * h1
-    w3 = b2 + h2
-    n = x.shape[0]
-    second = h1 * n  # work: the first layer's n·h1 values (neuron-major), then the second's n·h2
+def inverse_currents_into(inputs, net, work, out):
+    """``inverse_current`` for n inputs at once into out (n,): inputs (4, n) the rows x [m], v [m/s],
+    F [N], I_(k−1) (a controlled vehicle run asks for its four slots at each controller sample); work
+    (``scratch``). No allocation. Input by input, each layer's sums run over contiguous weights (in
+    vector lanes); each layer's activations of all n in one run of ``_activate``. Every input's sums
+    are in the same order as one at a time, so its result does not depend on n."""
+    scalers, w1, b1, w2, b2, w3 = net
+    h1, h2, n = b1.shape[0], b2.shape[0], inputs.shape[1]
     for k in range(n):
-        s0 = (x[k] - net[3]) / net[3 + n_in]
-        s1 = (v[k] - net[4]) / net[4 + n_in]
-        s2 = (force[k] - net[5]) / net[5 + n_in]
-        s3 = (u_prev[k] - net[6]) / net[6 + n_in]
+        s0 = (inputs[0, k] - scalers[_MEAN]) / scalers[_STD]
+        s1 = (inputs[1, k] - scalers[_MEAN + 1]) / scalers[_STD + 1]
+        s2 = (inputs[2, k] - scalers[_MEAN + 2]) / scalers[_STD + 2]
+        s3 = (inputs[3, k] - scalers[_MEAN + 3]) / scalers[_STD + 3]
+        at = k * h1
         for i in range(h1):
-            row = w1 + i * n_in
-            work[i * n + k] = net[b1 + i] + net[row] * s0 + net[row + 1] * s1 + net[row + 2] * s2 + net[row + 3] * s3
-    _activate(work, 0, second)
-    for j in range(h2):
-        row = w2 + j * h1
-        for k in range(n):
-            acc = net[b2 + j]
-            for i in range(h1):
-                acc += net[row + i] * work[i * n + k]
-            work[second + j * n + k] = acc
-    _activate(work, second, second + h2 * n)
+            work[0, at + i] = b1[i] + w1[0, i] * s0 + w1[1, i] * s1 + w1[2, i] * s2 + w1[3, i] * s3
+    _activate(work, 0, h1 * n)
     for k in range(n):
-        total = net[w3 + h2]
+        at = k * h2
         for j in range(h2):
-            total += net[w3 + j] * work[second + j * n + k]
-        u = net[scale] + net[scale + 1] * total
-        out[k] = min(max(u, net[scale + 2]), net[scale + 3])
+            work[1, at + j] = b2[j]
+        for i in range(h1):
+            hidden = work[0, k * h1 + i]
+            for j in range(h2):
+                work[1, at + j] += w2[i, j] * hidden
+    _activate(work, 1, h2 * n)
+    for k in range(n):
+        total = scalers[_B3]
+        at = k * h2
+        for j in range(h2):
+            total += w3[j] * work[1, at + j]
+        u = scalers[_OUT_MEAN] + scalers[_OUT_STD] * total
+        out[k] = min(max(u, scalers[_LOW]), scalers[_HIGH])
 
 
 @njit(cache=True, nogil=True)
-def _predict(net, x, v, force, u_prev):
-    out = np.empty(x.shape[0])
-    inverse_currents_into(x, v, force, u_prev, net, np.empty(work_size(net, x.shape[0])), out)
+def _predict(net, inputs):
+    out = np.empty(inputs.shape[1])
+    inverse_currents_into(inputs, net, scratch(net, inputs.shape[1]), out)
     return out
 
 

@@ -119,7 +119,7 @@ def compile_law(law: CurrentLaw) -> np.ndarray:
     return np.array([code, *law.coefficients], dtype=np.float64)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def law_value(block, offset, u):
     """Value of the law whose block starts at ``block[offset]``, at control ``u``."""
     code = int(block[offset])

@@ -410,7 +410,7 @@ def _suspension(y, out, m, slot_command, slot_held, nodes, forces, relaxation):
         else:  # an MR damper at its held current: Bouc–Wen on the slot's motion, z its state
             d, dv = _relative(nodes, sl_nodes, sl_points, i)
             damper_force, out[sl_state[i]], relaxation[i] = held_force_and_rate(
-                d[sl_axis[i]], dv[sl_axis[i]], y[sl_state[i]], slot_held[i])
+                d[sl_axis[i]], dv[sl_axis[i]], y[sl_state[i]], slot_held, i)
             force = -damper_force
         _apply_axis(load, sl_nodes, sl_points, i, sl_axis[i], force)
         forces[e, sl_axis[i]] = force
@@ -554,7 +554,7 @@ a, as its damper sees them: extension positive) and its damper force [N] (positi
 N_SLOT_SENSORS = len(SLOT_SENSORS)
 
 
-@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@njit(cache=True, nogil=True, error_model="numpy")
 def slot_sensors(y, dy, m, inputs, body_end, out):
     """The sensors of every slot at state y with derivative dy (SLOT_SENSORS), into out (n_slots,
     N_SLOT_SENSORS).
@@ -602,4 +602,4 @@ def slot_sensors(y, dy, m, inputs, body_end, out):
         elif kind == 1:
             out[i, 5] = inputs.slot_command[i]
         else:
-            out[i, 5] = held_force(relative, rate, y[m.slot_state[i]], inputs.slot_held[i])
+            out[i, 5] = held_force(relative, rate, y[m.slot_state[i]], inputs.slot_held, i)

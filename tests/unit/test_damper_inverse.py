@@ -59,10 +59,13 @@ def test_the_kernels_tanh_is_libms_to_1e_14():
     assert kernel(20.5) == 1.0 and kernel(400.0) == 1.0 and kernel(-400.0) == -1.0 and kernel(0.0) == 0.0
     assert math.isnan(kernel(math.nan))
     # the vectorised loop gives every value exactly as the scalar function, wherever it sits in the loop
-    values = xs[:1001].copy()
-    _activate(values, 3, 1000)
-    np.testing.assert_array_equal(values[3:1000], got[3:1000])
-    np.testing.assert_array_equal(values[:3], xs[:3])
+    # (its vector body and its scalar rest), and leaves the values after ``count`` and the other row alone
+    activate = njit(lambda work, row, count: _activate(work, row, count))
+    work = np.stack([xs[:1001], xs[1001:2002]])
+    activate(work, 1, 997)
+    np.testing.assert_array_equal(work[1, :997], got[1001:1998])
+    np.testing.assert_array_equal(work[1, 997:], xs[1998:2002])
+    np.testing.assert_array_equal(work[0], xs[:1001])
 
 
 def test_bad_models_are_refused():
