@@ -118,19 +118,20 @@ def control_sample(k, model, data, sensors, slot_command, slot_held):
     lines1, lines2, width = seen.shape[0], commands.shape[0], window.shape[0]
     n_slots = sensors.shape[0]
     switching = model.mr == 1 and model.strategy != PASSIVE_LOW and model.strategy != PASSIVE_HIGH
+    # the ring buffers' places of this sample, once (not per slot): written at k, read back a line later
+    new1, old1, new2, old2, in_window = k % lines1, (k + 1) % lines1, k % lines2, (k + 1) % lines2, k % width
     for i in range(n_slots):
         # 1. collection delay: written at k, read back n1 samples later (zeros before the first write)
         for j in range(sensors.shape[1]):
-            seen[k % lines1, i, j] = sensors[i, j]
-        old = (k + 1) % lines1
-        v_body, v_frame, a_body = seen[old, i, 0], seen[old, i, 1], seen[old, i, 2]
-        v = seen[old, i, 4]  # the damper's velocity the desired force is made of, as the strategy saw it
+            seen[new1, i, j] = sensors[i, j]
+        v_body, v_frame, a_body = seen[old1, i, 0], seen[old1, i, 1], seen[old1, i, 2]
+        v = seen[old1, i, 4]  # the damper's velocity the desired force is made of, as the strategy saw it
         # α: fixed (eq. 14) or from the RMS of the seen acceleration over the window (eq. 15)
         alpha = model.alpha_fixed
         if model.adaptive == 1:
             square = (a_body / model.rms_per_unit) ** 2
-            data.window_sum[i] += square - window[k % width, i]
-            window[k % width, i] = square
+            data.window_sum[i] += square - window[in_window, i]
+            window[in_window, i] = square
             rms = math.sqrt(max(data.window_sum[i], 0.0) / width) if k + 1 >= width else 0.0
             alpha = max(model.alpha_min, model.alpha_slope * rms + model.alpha_offset)
         # 2. the strategy's law
@@ -156,8 +157,8 @@ def control_sample(k, model, data, sensors, slot_command, slot_held):
             command = min(max(data.answer[i], damper[P_UMIN]), damper[P_UMAX])
         asked[3, i] = command  # I_(k−1) of the next sample
         # 4. execution delay
-        commands[k % lines2, i] = command
-        applied = commands[(k + 1) % lines2, i]
+        commands[new2, i] = command
+        applied = commands[old2, i]
         # 5. the damper: an ideal force, or the MR damper's coil and coefficients
         if model.mr == 0:
             slot_command[i] = applied

@@ -19,7 +19,7 @@ RULE_SH, RULE_ADD = 0, 1
 """Which rule of SH-ADD acted (recorded per sample)."""
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def switching_damping(strategy, v_body, v_frame, a_body, alpha, c_min, c_max):
     """(c [N s/m], rule) of ``strategy`` (index in STRATEGIES) at ẋ2 = v_body, ẋ1 = v_frame [m/s],
     ẍ2 = a_body [m/s²] and α [rad/s] (SH-ADD only). rule: RULE_ADD where SH-ADD used its ADD rule (and

@@ -251,7 +251,7 @@ def bouc_wen_step(x, v, z, I, dt, params):
     return hysteresis_advance(z, v * dt, I, params)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def coil_control_step(u_eff, u_cmd, dt, params):
     """Effective control after dt [s] of the first-order coil lag, command held (exact)."""
     target = clip_control(u_cmd, params)

@@ -437,7 +437,8 @@ def _state_between(y0, d0, y1, d1, w, h, n, which, y_at, d_at):
     v = 1.0 - w
     b00, b01 = v * v * (1.0 + 2.0 * w), w * w * (3.0 - 2.0 * w)
     b10, b11 = h * w * v * v, -h * w * w * v
-    for i in which:
+    for q in range(which.shape[0]):
+        i = which[q]
         if i < n:
             r0, r1 = y0[n + i], y1[n + i]
         else:
@@ -484,6 +485,9 @@ def _time_loop(y, h, every, bound, scheme, n_out, m, inputs, slot_schedule, chec
     sensors = np.zeros((slot_force.shape[0], N_SLOT_SENSORS))
     rhs(0.0, y, total, m, inputs)  # Verlet's derivative at the start (``total`` holds it)
     k1[:] = total  # RK4's derivative at a step's start, until its stages overwrite it
+    # the derivative the scheme leaves at a step's end: RK4's last stage, Verlet's step evaluation (one
+    # array named once: an array variable chosen inside the loop costs reference counts every step)
+    d_end = k1 if scheme == 0 else total
     if control.enabled == 1:  # the first sample acts from t = 0
         slot_sensors(y, total, m, inputs, control.body_end, sensors)
         control_sample(0, control, control_run, sensors, slot_force, inputs.slot_held)
@@ -502,10 +506,10 @@ def _time_loop(y, h, every, bound, scheme, n_out, m, inputs, slot_schedule, chec
             sampled = control.enabled == 1 and control_at[local] > 0
             place = control_place[local]
             if sampled and place < 1.0:  # a sample inside the step: keep where the step starts
-                d = k1 if scheme == 0 else total
-                for i in sensed:
+                for q in range(sensed.shape[0]):
+                    i = sensed[q]
                     y_start[i] = y[i]
-                    d_start[i] = d[i]
+                    d_start[i] = d_end[i]
             if pieces > MAX_SUBSTEPS:
                 return sample, 1, step * h, steps
             piece = h / pieces
@@ -527,11 +531,11 @@ def _time_loop(y, h, every, bound, scheme, n_out, m, inputs, slot_schedule, chec
                 # own last derivative: RK4 its last stage, Verlet the step's evaluation) or, inside the
                 # step, its Hermite interpolant; the new commands act from the step's end (module
                 # docstring, Controller)
-                y_seen, d_seen = y, k1 if scheme == 0 else total
                 if place < 1.0:
-                    _state_between(y_start, d_start, y_seen, d_seen, place, h, n_dof, sensed, y_at, d_at)
-                    y_seen, d_seen = y_at, d_at
-                slot_sensors(y_seen, d_seen, m, inputs, control.body_end, sensors)
+                    _state_between(y_start, d_start, y, d_end, place, h, n_dof, sensed, y_at, d_at)
+                    slot_sensors(y_at, d_at, m, inputs, control.body_end, sensors)
+                else:
+                    slot_sensors(y, d_end, m, inputs, control.body_end, sensors)
                 control_sample(sample * per_output + control_at[local], control, control_run, sensors, slot_force,
                                inputs.slot_held)
         t = (sample + 1) * every * h
