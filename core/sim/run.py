@@ -47,7 +47,10 @@ MR dampers. The hysteresis z of an MR damper relaxes onto its branch at a rate |
 to the stroke velocity (core.damper.held): at 2.5 A on the paper's damper about 8.5e3 1/s per m/s, so
 a stroke faster than about 0.5 m/s outruns a step of 0.5 ms (seen with long control delays, where the
 delayed control drives the car into large motions). The loop splits such a step too, so that each
-piece times that rate stays within 0.8 × the scheme's stable limit (_RELAXATION_BOUND).
+piece times that rate stays within 0.8 × the scheme's stable limit (_RELAXATION_BOUND). The rate it
+reads is the largest over the held current's cell of the control range (core.damper.held,
+relaxation_table: at most 4.8 % above the rate itself on the paper's damper), so a split is never
+later than the rate at the current would ask for.
 
 Controller. A controller (core.control.controller) samples on its own clock, at t_k = k / rate
 exactly, whatever the step: the step is the passive run's, only kept no longer than the controller's
