@@ -16,7 +16,8 @@ from numba import njit
 
 from core.damper.bouc_wen import BoucWenDamper, bouc_wen_step, compile_damper, simulate_loop
 from core.damper.identify import fit_bouc_wen
-from core.damper.inverse import InverseModel, compile_inverse, inverse_current, n_weights, train_inverse_for
+from core.damper.inverse import (InverseModel, compile_inverse, inverse_current, inverse_currents_into, n_weights, scratch,
+                                 train_inverse_for)
 from core.damper.rig import read_rig_record
 from core.damper.synthetic import synthetic_record
 from core.damper.tracking import skyhook_demand, track_force
@@ -35,6 +36,20 @@ def _inverse_calls(x, net):
     acc = 0.0
     for k in range(x.size):
         acc += inverse_current(x[k], x[k], 1e3 * x[k], 1.0, net)
+    return acc
+
+
+@njit(cache=True)
+def _inverse_slot_calls(x, net, slots):
+    """The controller's use: the four slots of a sample at once, into preallocated scratch."""
+    inputs = np.empty((4, slots))
+    work, out = scratch(net, slots), np.empty(slots)
+    acc = 0.0
+    for k in range(x.size):
+        for i in range(slots):
+            inputs[0, i], inputs[1, i], inputs[2, i], inputs[3, i] = x[k], x[k] * (i + 1), 1e3 * x[k], 1.0
+        inverse_currents_into(inputs, net, work, out)
+        acc += out[0]
     return acc
 
 
@@ -66,6 +81,8 @@ def main():
     model = InverseModel(weights=tuple(rng.normal(0, 1, n_weights((4, 4, 16, 1)))))
     cost = _per_call(_inverse_calls, rng.normal(0, 0.01, n), compile_inverse(model), count=n)
     print(f"inverse_current: {cost * 1e9:.0f} ns/call")
+    cost = _per_call(_inverse_slot_calls, rng.normal(0, 0.01, n), compile_inverse(model), 4, count=n)
+    print(f"inverse_currents_into, four slots at once (a controller sample): {cost * 1e9:.0f} ns/call")
     trained = train_inverse_for(BoucWenDamper.paper())
     print(f"train_inverse_for (defaults): {trained.elapsed_s:.1f} s, rms validation {trained.rms_validation:.3f} A "
           f"({trained.relative_validation:.1%})")
