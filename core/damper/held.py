@@ -12,7 +12,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from core.damper.bouc_wen import P_F0, P_LENGTH_SCALE, P_UMAX, P_UMIN, BoucWenDamper, _law, clip_control, compile_damper
+from core.damper.bouc_wen import (LAW_NAMES, P_F0, P_LENGTH_SCALE, P_UMAX, P_UMIN, BoucWenDamper, _law, clip_control,
+                                  compile_damper)
 
 HELD_COLUMNS = ("c0", "k0", "k0_x0", "alpha", "f0", "gamma", "beta", "A", "n", "scale", "relax_loading",
                 "relax_unloading")
@@ -71,25 +72,17 @@ def relaxation_rates(I, params):
 def relaxation_table(damper: BoucWenDamper) -> np.ndarray:
     """(2, RELAXATION_CELLS) [1/m]: for each of RELAXATION_CELLS equal cells of ``damper``'s control
     range, the largest ``relaxation_rates`` (row 0 loading, row 1 unloading) at its two ends, the
-    _CELL_SAMPLES − 1 points between and the laws' breakpoints in it. The rates are smooth between
+    _CELL_SAMPLES − 1 points between and the laws' breakpoints inside it. The rates are smooth between
     breakpoints, so that is their largest over the cell to within the sampling (checked on a dense
     grid in tests/unit/test_damper_held.py)."""
     params = compile_damper(damper)
-    low, high = damper.control_min, damper.control_max
-    edges = np.linspace(low, high, RELAXATION_CELLS + 1)
-    samples = np.concatenate([np.linspace(edges[:-1], edges[1:], _CELL_SAMPLES + 1).ravel(),
-                              damper.control_samples()])
+    edges = np.linspace(damper.control_min, damper.control_max, RELAXATION_CELLS + 1)
+    kinks = np.array([b for name in LAW_NAMES for b in getattr(damper, name).breakpoints()])
     table = np.zeros((2, RELAXATION_CELLS))
-    for u in samples:
-        cell = _cell(float(u), params)
-        for row, rate in enumerate(relaxation_rates(float(u), params)):
-            table[row, cell] = max(table[row, cell], rate)
-    # a sample on the edge between two cells belongs to both
-    for u in edges[1:-1]:
-        rates = relaxation_rates(float(u), params)
-        cell = _cell(float(u), params)
-        for row in range(2):
-            table[row, cell - 1] = max(table[row, cell - 1], rates[row])
+    for cell, (low, high) in enumerate(zip(edges[:-1], edges[1:])):
+        inside = kinks[(kinks > low) & (kinks < high)]
+        for u in np.concatenate([np.linspace(low, high, _CELL_SAMPLES + 1), inside]):
+            table[:, cell] = np.maximum(table[:, cell], relaxation_rates(float(u), params))
     return table
 
 

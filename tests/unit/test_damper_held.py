@@ -3,6 +3,8 @@ displacement-stepped hysteresis (a second method: z integrated in x instead of i
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from core.damper.bouc_wen import BoucWenDamper, bouc_wen_force, compile_damper, hysteresis_advance
@@ -91,3 +93,20 @@ def test_the_held_relaxation_rate_bounds_the_rate_over_its_cell():
             worst_high = max(worst_high, (held - exact) / exact)
     assert worst_low < 1e-4
     assert worst_high < 0.06
+
+
+def test_the_relaxation_bound_includes_a_laws_breakpoint_inside_a_cell():
+    # a table law for n with its peak at a breakpoint (1.01 A) inside a cell (0.977–1.016 A): the
+    # rate's largest over that cell is there, not at a sampled point; reference: relaxation_rates at
+    # the breakpoint itself
+    from core.damper.laws import CurrentLaw
+
+    damper = dataclasses.replace(PAPER, n=CurrentLaw.table((0.0, 1.01, 2.5), (0.8, 3.0, 1.0)))
+    params, table = compile_damper(damper), relaxation_table(damper)
+    row = np.zeros((1, N_HELD))
+    held_coefficients(1.01, params, table, row, 0)
+    exact = relaxation_rates(1.01, params)
+    assert row[0, 10] >= exact[0] and row[0, 11] >= exact[1]
+    # and at the cell's ends the rate is lower (so the sampled points alone would miss the peak)
+    for end in (2.5 * 25 / RELAXATION_CELLS, 2.5 * 26 / RELAXATION_CELLS):
+        assert max(relaxation_rates(end, params)) < max(exact)
