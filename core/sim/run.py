@@ -488,8 +488,8 @@ def _time_loop(y, h, every, bound, scheme, n_out, m, inputs, slot_schedule, chec
     sensors = np.zeros((slot_force.shape[0], N_SLOT_SENSORS))
     rhs(0.0, y, total, m, inputs)  # Verlet's derivative at the start (``total`` holds it)
     k1[:] = total  # RK4's derivative at a step's start, until its stages overwrite it
-    # the derivative the scheme leaves at a step's end: RK4's last stage, Verlet's step evaluation (one
-    # array named once: an array variable chosen inside the loop costs reference counts every step)
+    # the derivative the scheme leaves at a step's end: RK4's last stage, Verlet's step evaluation
+    # (chosen once for the run, not at every step: the scheme does not change)
     d_end = k1 if scheme == 0 else total
     if control.enabled == 1:  # the first sample acts from t = 0
         slot_sensors(y, total, m, inputs, control.body_end, sensors)
